@@ -10,12 +10,13 @@ Decision vector z (the order of the text, below eq 6.19, with the shared variabl
   z = [ x_1(0) .. x_1(N-1) .. x_Ns(0) .. x_Ns(N-1) (n_x N N_s) | b_1 | .. | b_Ns ],
   b_j = [ u0_j(0) .. u0_j(N_u-1) (n_u N_u) | k_j (n_k) | s_j (n_m) ]
 u0_j and k_j are episode j's copies of the shared open-loop controls and gains; the linear consensus
-constraints u0_j = u0_1, k_j = k_1 (j = 2..N_s) make them one u0 and one k.  s_j = sum_{i<=j} x_i(N-1)[m]
-are partial sums of the n_m constrained entries m of the final mean state.  Then no variable couples all
-episodes and no constraint row spans them: at N_s = 100, N = 60 the NLP builds in 3 s instead of 12 s
-and an IPOPT iteration costs about the same (MUMPS with METIS ordering).
+constraints u0_j = u0_1, k_j = k_1 (j = 2..N_s) make them one u0 and one k.  s_j = sum_{i<=j} y(x_i(N-1))
+are partial sums over the episodes of the n_m entries y whose episode mean is constrained: the entries m
+of the final mean state, then the outputs of the final mean function phi (task constraints below).  Then
+no variable couples all episodes and no constraint row spans them: at N_s = 100, N = 60 the NLP builds in
+3 s instead of 12 s and an IPOPT iteration costs about the same (MUMPS with METIS ordering).
 IPOPT sees z / d with d = (x_scale per state, u_scale per actuator, gain_scale per gain, j x_scale for
-s_j), so that the variables it works on are O(1).
+the state entries of s_j, j for its phi entries), so that the variables it works on are O(1).
 
 NLP parameters P = [ vec(E) (n_w (N-1) N_s) | c (n_c) ]: E holds the noise of every interval, column
 j (N-1) + n for interval n of episode j (the noise realisation, already multiplied by its amplitude), c
@@ -41,8 +42,13 @@ Objective (eq 6.3): J = (1/N_s) sum_j sum_n q_n L(x_j(n), u_j(n), c), with q_n =
 or q_0 = 0, q_n = h otherwise ('integral', the rectangle rule of backward Euler, eq 6.24).
 Task constraints (eq 6.5): initial_state fixes x_j(0) of every episode (variable bounds, eq 6.16);
 final_mean_state constrains the episode mean s_Ns / N_s = (1/N_s) sum_j x_j(N-1) (eq 6.17) with
-s_j - s_j-1 - x_j(N-1) = 0 (s_0 = 0); periodic requires
-x_j(N-1) = x_j(0) in every episode (eq 6.26).  NaN entries are left free.
+s_j - s_j-1 - x_j(N-1) = 0 (s_0 = 0; rows divided by x_scale); NaN entries are left free.
+final_mean_function phi (a Function x -> (n_phi,), O(1) values) bounds the episode mean of phi:
+  lower <= (1/N_s) sum_j phi(x_j(N-1)) <= upper  (final_mean_bounds, an equality where lower = upper),
+with the same partial sums s_j - s_j-1 - phi(x_j(N-1)) = 0.  A mean of raw states can be met by
+episodes that miss the target on both sides; a phi with a unique maximiser (e.g. the unit vector
+[cos theta, sin theta], whose mean has length 1 only if all episodes are equal) cannot.
+periodic requires x_j(N-1) = x_j(0) in every episode (eq 6.26).
 
 ``multi_cycle_previous`` links consecutive cycles for a gait over several cycles (eq 6.32).
 """
@@ -118,8 +124,9 @@ class EpisodeProblem:
 
     dynamics: CasADi Function (x, u, e) -> xdot (explicit) or (x, xdot, u, e) -> residual (implicit);
     cost: Function (x, u, c) -> L; bounds are (lower, upper) pairs, each a scalar, one value per state,
-    actuator or gain, or the full array (n_x, N, N_s), (n_u, N_u), (n_k,); residual_scale: n_x row
-    multipliers of an implicit residual (default 1).
+    actuator or gain, or the full array (n_x, N, N_s), (n_u, N_u), (n_k,); final_mean_bounds: (lower,
+    upper) of the episode mean of final_mean_function, each a scalar or one value per output;
+    residual_scale: n_x row multipliers of an implicit residual (default 1).
     """
 
     dynamics: ca.Function
@@ -133,6 +140,8 @@ class EpisodeProblem:
     open_loop: str = "per_node"
     initial_state: tuple | None = None
     final_mean_state: tuple | None = None
+    final_mean_function: ca.Function | None = None
+    final_mean_bounds: tuple = (0.0, 0.0)
     periodic: bool = False
     state_bounds: tuple = (-np.inf, np.inf)
     open_loop_bounds: tuple = (-np.inf, np.inf)
@@ -152,6 +161,10 @@ class EpisodeProblem:
                 raise ValueError(f"EpisodeProblem.{name} must be one of {allowed}, got {value!r}")
         if self.nodes < 2 or self.episodes < 1 or self.duration_s <= 0:
             raise ValueError("EpisodeProblem needs nodes >= 2, episodes >= 1 and duration_s > 0")
+        phi = self.final_mean_function
+        if phi is not None and (phi.n_in() != 1 or phi.size_in(0) != (self.dynamics.size1_in(0), 1)
+                                or phi.n_out() != 1 or phi.size2_out(0) != 1):
+            raise ValueError("EpisodeProblem.final_mean_function must map the state (n_x, 1) to a column")
 
     @property
     def implicit(self) -> bool:
@@ -199,25 +212,36 @@ class EpisodeNLP:
         self.n_x_vars = self.nx * self.N * self.Ns
         target = problem.final_mean_state
         self.mean_rows = [] if target is None else np.flatnonzero(~np.isnan(np.asarray(target, float))).tolist()
-        self.n_block = self.nu * self.Nu + self.nk + len(self.mean_rows)
+        phi = problem.final_mean_function
+        self.n_phi = 0 if phi is None else phi.size1_out(0)
+        self.n_block = self.nu * self.Nu + self.nk + len(self.mean_rows) + self.n_phi
         self.size = self.n_x_vars + self.n_block * self.Ns
         self.n_parameters = self.nw * (self.N - 1) * self.Ns + self.nc
-        self.scale = self.pack(_per_row(problem.x_scale, (self.nx, self.N, self.Ns)),
-                               _per_row(problem.u_scale, (self.nu, self.Nu)),
-                               _per_row(problem.gain_scale, (self.nk,)))
+        x_scale = _per_row(problem.x_scale, (self.nx, self.N, self.Ns))
+        sum_scale = np.cumsum(np.vstack([x_scale[self.mean_rows, -1], np.ones((self.n_phi, self.Ns))]), axis=1)
+        self.scale = self.pack(x_scale, _per_row(problem.u_scale, (self.nu, self.Nu)),
+                               _per_row(problem.gain_scale, (self.nk,)), sum_scale)
         start = time.perf_counter()
         self._build()
         self.build_time_s = time.perf_counter() - start
 
     # ------------------------------------------------------------------ layout
-    def pack(self, X, U0, gains) -> np.ndarray:
+    def pack(self, X, U0, gains, sums=None) -> np.ndarray:
         """z from X (n_x, N, N_s), U0 (n_u, N_u), gains (n_k): U0 and gains copied to every episode,
-        the partial sums s_j from X."""
+        the partial sums s_j (n_m, N_s) given or from X (:meth:`partial_sums`)."""
         X = np.asarray(X, dtype=float)
         shared = np.concatenate([np.asarray(U0, float).ravel(order="F"), np.asarray(gains, float).ravel()])
-        sums = np.cumsum(X[self.mean_rows, -1, :], axis=1)
+        sums = self.partial_sums(X) if sums is None else sums
         blocks = np.vstack([np.repeat(shared[:, None], self.Ns, 1), sums])
         return np.concatenate([np.transpose(X, (2, 1, 0)).ravel(), blocks.ravel(order="F")])
+
+    def partial_sums(self, X) -> np.ndarray:
+        """s_j = sum_{i<=j} [x_i(N-1)[m]; phi(x_i(N-1))] (n_m, N_s) of a numeric X (n_x, N, N_s)."""
+        ends = np.asarray(X, dtype=float)[:, -1, :]
+        values = [ends[self.mean_rows]]
+        if self.n_phi:
+            values.append(np.asarray(self.problem.final_mean_function.map(self.Ns)(ends)))
+        return np.cumsum(np.vstack(values), axis=1)
 
     def unpack(self, z: np.ndarray):
         """(X (n_x, N, N_s), U0 (n_u, N_u), gains (n_k)) from a numeric z (the copies of episode 1)."""
@@ -278,17 +302,31 @@ class EpisodeNLP:
         copy_scale = self.scale[self.n_x_vars:].reshape(Ns, -1).T[:copies.shape[0], 1:]
         ends = X[:, [j * N + N - 1 for j in range(Ns)]]
         g = [ca.vec(defects), ca.vec((copies[:, 1:] - ca.repmat(copies[:, 0], 1, Ns - 1)) / copy_scale)]
-        if self.mean_rows:
-            pick = self.mean_rows
-            previous = ca.horzcat(ca.DM.zeros(len(pick), 1), sums[:, :-1])
+        pick = self.mean_rows
+        if pick:
+            state_sums = sums[:len(pick), :]
+            previous = ca.horzcat(ca.DM.zeros(len(pick), 1), state_sums[:, :-1])
             target = np.asarray(prob.final_mean_state, float)[pick]
-            g.append(ca.vec((sums - previous - ends[pick, :]) / xs[pick, None]))
-            g.append((sums[:, Ns - 1] / Ns - target) / xs[pick])
+            g.append(ca.vec((state_sums - previous - ends[pick, :]) / xs[pick, None]))
+            g.append((state_sums[:, Ns - 1] / Ns - target) / xs[pick])
+        n_equal = sum(e.shape[0] for e in g)
+        lower, upper = [np.zeros(n_equal)], [np.zeros(n_equal)]
+        if self.n_phi:
+            phi_sums = sums[len(pick):, :]
+            previous = ca.horzcat(ca.DM.zeros(self.n_phi, 1), phi_sums[:, :-1])
+            g.append(ca.vec(phi_sums - previous - prob.final_mean_function.map(Ns)(ends)))
+            g.append(phi_sums[:, Ns - 1] / Ns)
+            low, high = (_per_row(b, (self.n_phi,)) for b in prob.final_mean_bounds)
+            lower += [np.zeros(self.n_phi * Ns), low]
+            upper += [np.zeros(self.n_phi * Ns), high]
         if prob.periodic:
             starts = X[:, [j * N for j in range(Ns)]]
             g.append(ca.vec((ends - starts) / xs[:, None]))
+            lower.append(np.zeros(self.nx * Ns))
+            upper.append(np.zeros(self.nx * Ns))
         g = ca.vertcat(*g)
         self.n_constraints = g.shape[0]
+        self.constraint_bounds = (np.concatenate(lower), np.concatenate(upper))
         self.function = ca.Function("episodes_nlp", [z, P], [objective, g], ["z", "P"], ["f", "g"])
         self.controls_function = ca.Function("controls", [z], [control.map(N * Ns)(X, U0, K)])
         self.control_function = control
@@ -302,7 +340,7 @@ class EpisodeNLP:
     # ------------------------------------------------------------------ numeric values
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds on z: state bounds at every node, initial_state fixed at node 0 of every episode,
-        open-loop and gain bounds."""
+        open-loop and gain bounds; partial sums of states bounded by the sums of their bounds, of phi free."""
         prob = self.problem
         Xlo, Xhi = (_per_row(b, (self.nx, self.N, self.Ns)).copy() for b in prob.state_bounds)
         if prob.initial_state is not None:
@@ -312,7 +350,10 @@ class EpisodeNLP:
             Xhi[fixed, 0, :] = x0[fixed, None]
         ulo, uhi = (_per_row(b, (self.nu, self.Nu)) for b in prob.open_loop_bounds)
         klo, khi = (_per_row(b, (self.nk,)) for b in prob.gain_bounds)
-        return self.pack(Xlo, ulo, klo), self.pack(Xhi, uhi, khi)
+        free = np.full((self.n_phi, self.Ns), np.inf)
+        slo, shi = (np.vstack([np.cumsum(Xb[self.mean_rows, -1], axis=1), sign * free])
+                    for Xb, sign in ((Xlo, -1.0), (Xhi, 1.0)))
+        return self.pack(Xlo, ulo, klo, slo), self.pack(Xhi, uhi, khi, shi)
 
     def parameters(self, noise: np.ndarray, cost_parameters=()) -> np.ndarray:
         """P from noise (N_s, N-1, n_w) and the cost parameters c."""
@@ -328,7 +369,7 @@ class EpisodeNLP:
         start = time.perf_counter()
         interrupt.check()
         res = self.solver(x0=np.clip(z0, lbz, ubz) / d, p=self.parameters(noise, cost_parameters),
-                          lbx=lbz / d, ubx=ubz / d, lbg=0.0, ubg=0.0)
+                          lbx=lbz / d, ubx=ubz / d, lbg=self.constraint_bounds[0], ubg=self.constraint_bounds[1])
         interrupt.check()  # a signal aborts IPOPT, which then returns NonIpopt_Exception_Thrown
         wall = time.perf_counter() - start
         stats = self.solver.stats()

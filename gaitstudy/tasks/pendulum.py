@@ -5,7 +5,8 @@ upright (section 6.4).
 Swing-up (eq 6.8-6.19): x = [theta (rad, from the horizontal), omega (rad/s)], u = torque (N m),
   theta' = omega,  omega' = -(g/l) cos theta + u/(m l^2) + eps,  eps ~ N(0, sigma^2) rad/s^2 per interval
   minimise (1/(2 N_s)) sum_j sum_n u_j(n)^2 (N m)^2 (eq 6.14), u_j = u0 + Kp theta_j + Kd omega_j (6.18)
-  x_j(0) = [-pi/2, 0] for every episode (6.16), mean_j x_j(T) = [pi/2, 0] (6.17); midpoint, 60 nodes.
+  x_j(0) = [-pi/2, 0] for every episode (6.16), mean_j x_j(T) = [pi/2, 0] (6.17, task_constraint
+  'mean'; 'circular_mean' below); midpoint, 60 nodes.
   sigma = 0 is the deterministic problem of eq 6.10-6.13: one episode, u = u0.
 Muscle pendulum (eq 6.21-6.27): the same pendulum (l = 0.6 m, m = 2 kg) with the two Table VII
   muscles (:class:`gaitstudy.tasks.arm.ArmParameters`) acting with moment arm D,
@@ -24,6 +25,25 @@ Muscle pendulum (eq 6.21-6.27): the same pendulum (l = 0.6 m, m = 2 kg) with the
   intensity sigma^2, so that a result does not depend on the number of nodes.
 
 Choices where the text is silent or inconsistent:
+  * Task constraint 'circular_mean' (option; the default 'mean' is eq 6.17): a mean of raw angles is
+    met by episodes hanging at -pi/2 and 3 pi/2 around one at pi/2, and at sigma = 1 (30 episodes,
+    5 noise seeds) 57-70 % of the episodes end more than 1 rad from upright.  'circular_mean' bounds
+    the episode means of the unit vector instead:
+      mean_j cos theta_j(T) = 0,  mean_j sin theta_j(T) >= cos s  (s = circular_spread_rad),  mean_j omega_j(T) = 0,
+    i.e. mean_j (1 - cos(theta_j(T) - pi/2)) <= 1 - cos s, about an RMS deviation <= s that full turns
+    do not trip; it cannot be met by averaging since |mean of unit vectors| = 1 only if all are equal.
+    s = 0 (mean sin = 1, every episode exactly upright) is degenerate: sin has zero slope at its
+    maximum (LICQ fails); over 3 seeds and the levels 0.001..1 IPOPT failed at 12 of 18 levels
+    (infeasible, restoration failed, iteration limit), at sigma = 1 always, and where it converged
+    at sigma = 0.1 both gains sat on their bounds.  Measured with s > 0 (5 seeds, continuation to
+    sigma = 1): s = 0.05 (the default) converged at every level with every episode within 0.2 rad at
+    sigma = 1 (objective 39-42 against 29-32 (N m)^2 for 'mean'); s = 0.1 left 3-10 % of the episodes
+    outside (38-41 (N m)^2); s = 0.02 failed once (infeasible at sigma = 0.05; 44-47 (N m)^2).  A
+    spread bound beside the raw mean, mean_j (theta_j(T) - pi/2)^2 <= s^2, gave the same as s = 0.1
+    but counts a full turn as a miss.
+  * Success (outcome ``task_success_fraction``): an episode within SUCCESS_TOLERANCE_RAD = 0.2 rad of
+    upright, the angle taken mod 2 pi (5 pi/2 after one more turn is upright); for the swing-up at
+    t = T, for the muscle pendulum at every node (held, not only ending, upright).
   * Swing-up time (outcome ``swingup_time_s``): the first time the episode-mean angle reaches
     SWINGUP_THRESHOLD_RAD = pi/4 (45 deg short of upright), linear between nodes; earlier swings of
     the pumping motion stay below it in the solutions of this task.
@@ -99,6 +119,7 @@ from .options.pendulum import MuscleOptions, SwingupOptions
 GRAVITY_M_PER_S2 = 9.81
 SWINGUP_THRESHOLD_RAD = math.pi / 4
 UPRIGHT = math.pi / 2
+SUCCESS_TOLERANCE_RAD = 0.2  # task_success_fraction: an episode within this of upright (mod 2 pi)
 SWINGUP_STATES, SWINGUP_CONTROLS = ("theta", "omega"), ("torque_nm",)
 MUSCLE_STATES, MUSCLE_CONTROLS = ("theta", "omega", "a1", "a2", "lce1", "lce2"), ("u1", "u2")
 SIDES = np.array([1.0, -1.0])  # s_k: muscle 1 raises theta, muscle 2 lowers it
@@ -164,6 +185,18 @@ def muscle_signals() -> ca.Function:
 
 
 # ------------------------------------------------------------------------------ NLPs (cached per structure)
+def swingup_task_constraint(opts: SwingupOptions) -> dict:
+    """The EpisodeProblem fields of ``opts.task_constraint``: 'mean' the episode mean [pi/2, 0] of
+    x_j(T) (eq 6.17); 'circular_mean' mean_j omega_j(T) = 0, mean_j cos theta_j(T) = 0 and
+    mean_j sin theta_j(T) >= cos s (s = circular_spread_rad), see the module docstring."""
+    if opts.task_constraint == "mean":
+        return {"final_mean_state": (UPRIGHT, 0.0)}
+    x = ca.SX.sym("x", 2)
+    unit = ca.Function("unit_vector", [x], [ca.vertcat(ca.cos(x[0]), ca.sin(x[0]))])
+    return {"final_mean_state": (math.nan, 0.0), "final_mean_function": unit,
+            "final_mean_bounds": ((0.0, math.cos(opts.circular_spread_rad)), (0.0, math.inf))}
+
+
 @lru_cache(maxsize=16)
 def swingup_nlp(opts: SwingupOptions) -> EpisodeNLP:
     """The NLP of ``opts`` (sigma, noise and guess do not change it; sigma = 0 is 1 episode, no feedback)."""
@@ -175,7 +208,7 @@ def swingup_nlp(opts: SwingupOptions) -> EpisodeNLP:
     problem = EpisodeProblem(
         dynamics=swingup_dynamics(opts.length_m, opts.mass_kg), cost=cost, feedback=feedback,
         nodes=opts.nodes, episodes=1 if deterministic else opts.episodes, duration_s=opts.duration_s,
-        scheme=opts.scheme, quadrature="sum", initial_state=(-UPRIGHT, 0.0), final_mean_state=(UPRIGHT, 0.0),
+        scheme=opts.scheme, quadrature="sum", initial_state=(-UPRIGHT, 0.0), **swingup_task_constraint(opts),
         state_bounds=((-3 * math.pi, -20.0), (3 * math.pi, 20.0)),
         gain_bounds=(-limits, limits),
         x_scale=(1.0, 3.0), u_scale=3.0, gain_scale=10.0, tol=opts.tol, max_iter=opts.max_iter)
@@ -302,6 +335,11 @@ def crossing_time(t: np.ndarray, y: np.ndarray, level: float) -> float:
     return float(t[i - 1] + (level - y[i - 1]) / (y[i] - y[i - 1]) * (t[i] - t[i - 1]))
 
 
+def upright_deviation(theta) -> np.ndarray:
+    """theta - pi/2 wrapped to [-pi, pi) (rad): an episode at 5 pi/2, one turn further, is upright."""
+    return np.mod(np.asarray(theta, dtype=float) - UPRIGHT + math.pi, 2 * math.pi) - math.pi
+
+
 def _gains(sol: EpisodeSolution, n_act: int) -> tuple[np.ndarray, np.ndarray]:
     """(Kp, Kd) per actuator (zeros without feedback)."""
     k = sol.gains
@@ -345,6 +383,8 @@ def swingup_outcomes(sol: EpisodeSolution, nlp: EpisodeNLP) -> dict:
     gain_at_bound                  1 if a gain sits on one of its bounds, else 0
     closed_loop_max_real_eig_per_s max real part of the eigenvalues of the closed loop linearised at
                                    the upright position [pi/2, 0] (< 0: the feedback stabilises it)
+    task_success_fraction          fraction of episodes with |theta_j(T) - pi/2| <= SUCCESS_TOLERANCE_RAD
+                                   (0.2 rad), the difference wrapped to [-pi, pi) (upright_deviation)
     """
     t = np.linspace(0.0, nlp.problem.duration_s, nlp.N)
     ddof = 1 if nlp.Ns > 1 else 0
@@ -364,6 +404,7 @@ def swingup_outcomes(sol: EpisodeSolution, nlp: EpisodeNLP) -> dict:
         "gain_d_nms_per_rad": float(kd[0]),
         "gain_at_bound": _at_bound(nlp, sol.gains),
         "closed_loop_max_real_eig_per_s": _max_real_eig(nlp, np.array([UPRIGHT, 0.0]), sol.U0[:, -1], sol.gains),
+        "task_success_fraction": float((np.abs(upright_deviation(theta[-1])) <= SUCCESS_TOLERANCE_RAD).mean()),
     }
 
 
@@ -384,6 +425,8 @@ def muscle_outcomes(sol: EpisodeSolution, nlp: EpisodeNLP) -> dict:
     closed_loop_max_real_eig_per_s   of the noise-free closed loop linearised at its equilibrium near
                                      the time-mean state (the posture the pendulum is held at; NaN
                                      if Newton finds none)
+    task_success_fraction         fraction of episodes held upright: |theta_j(n) - pi/2| <=
+                                  SUCCESS_TOLERANCE_RAD (0.2 rad) at every node n
     """
     X, U, h = sol.X, sol.U, nlp.problem.step_s
     u0 = sol.U0[:, 0]
@@ -409,6 +452,7 @@ def muscle_outcomes(sol: EpisodeSolution, nlp: EpisodeNLP) -> dict:
         "gain_d_1_s_per_rad": float(kd[0]), "gain_d_2_s_per_rad": float(kd[1]),
         "gain_at_bound": _at_bound(nlp, sol.gains),
         "closed_loop_max_real_eig_per_s": _eig_at_rest(nlp, X.mean(axis=(1, 2)), sol.U0, sol.gains),
+        "task_success_fraction": float((np.abs(upright_deviation(X[0])).max(axis=0) <= SUCCESS_TOLERANCE_RAD).mean()),
     }
 
 
@@ -421,8 +465,8 @@ def _noise(opts, nlp: EpisodeNLP, seed: int, scale: float) -> np.ndarray:
 
 def _result(task: str, opts, seed: int, nlp: EpisodeNLP, sol: EpisodeSolution, noise, start: str,
             outcomes: dict, terms: dict, weights: dict) -> JobResult:
-    header = {"task": task, "options": opts.model_dump(mode="json"), "seed": seed, "status": sol.status, "success": sol.success,
-              "objective": sol.objective, "outcomes": outcomes,
+    header = {"task": task, "options": opts.model_dump(mode="json"), "seed": seed, "status": sol.status,
+              "success": sol.success, "objective": sol.objective, "outcomes": outcomes,
               "states": list(SWINGUP_STATES if task == "swingup" else MUSCLE_STATES),
               "controls": list(SWINGUP_CONTROLS if task == "swingup" else MUSCLE_CONTROLS),
               "gains": _gain_names(nlp)}

@@ -28,6 +28,8 @@ MUSCLE = {"nodes": 600}
     ({"nodes": 5}, "nodes"), ({"episodes": 0}, "episodes"), ({"sigma": -1.0}, "sigma"),
     ({"sigma": "big"}, "sigma"), ({"feedback": "pid"}, "feedback"), ({"noise": "cauchy"}, "noise"),
     ({"nodes": 60.5}, "nodes"), ({"episodes": True}, "episodes"), ({"sigmas": [1]}, "sigmas"),
+    ({"task_constraint": "median"}, "task_constraint"), ({"circular_spread_rad": 1.5}, "circular_spread_rad"),
+    ({"circular_spread_rad": -0.1}, "circular_spread_rad"),
 ])
 def test_bad_swingup_options_name_the_option(options, named):
     with pytest.raises(TaskError, match=named):

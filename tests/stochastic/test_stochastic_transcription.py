@@ -114,6 +114,65 @@ def test_task_constraints_mean_end_state_periodicity_and_consensus():
     assert g[0] == pytest.approx(1.0) and np.count_nonzero(g[:5]) == 1
 
 
+def unit_vector():
+    x = ca.SX.sym("x", 2)
+    return ca.Function("unit_vector", [x], [ca.vertcat(ca.cos(x[0]), ca.sin(x[0]))])
+
+
+def test_final_mean_function_bounds_the_episode_mean_of_phi_through_partial_sums():
+    """Two episodes ending at p = 3 pi/2 and -pi/2 (mean pi/2, which the plain mean accepts): rows
+    after defects (8) and consensus (5) are the velocity partial sums (2) and mean (1), the phi
+    partial sums (2 x 2) and the mean [cos p, sin p] = [0, -1], bounded by [0, cos 0.1] .. [0, inf]."""
+    spread = 0.1
+    nlp = EpisodeNLP(problem(episodes=2, final_mean_state=(np.nan, 0.0), final_mean_function=unit_vector(),
+                             final_mean_bounds=((0.0, np.cos(spread)), (0.0, np.inf))))
+    X = np.zeros((2, 3, 2))
+    X[0, -1] = [1.5 * np.pi, -0.5 * np.pi]
+    z = nlp.pack(X, U0_HAND, K_HAND)
+    sums = z[nlp.n_x_vars:].reshape(2, nlp.n_block)[:, -3:]  # [omega, cos, sin] partial sums per episode
+    assert sums == pytest.approx(np.array([[0.0, 0.0, -1.0], [0.0, 0.0, -2.0]]), abs=1e-12)
+    assert nlp.scale[nlp.n_x_vars:].reshape(2, nlp.n_block)[:, -2:] == pytest.approx(np.array([[1.0, 1.0], [2.0, 2.0]]))
+    g = np.asarray(nlp.function(z, nlp.parameters(np.zeros((2, 2, 1))))[1]).ravel()
+    assert g.size == nlp.n_constraints == 22
+    assert g[13:20] == pytest.approx(np.zeros(7), abs=1e-12)
+    assert g[20:] == pytest.approx([0.0, -1.0], abs=1e-12)
+    lower, upper = nlp.constraint_bounds
+    assert lower[:20] == pytest.approx(np.zeros(20)) and upper[:20] == pytest.approx(np.zeros(20))
+    assert lower[20:] == pytest.approx([0.0, np.cos(spread)]) and list(upper[20:]) == [0.0, np.inf]
+    assert lower[21] - g[21] == pytest.approx(np.cos(spread) + 1.0)  # violated by 1.995
+    plain = EpisodeNLP(problem(episodes=2, final_mean_state=(np.pi / 2, 0.0)))
+    g_plain = np.asarray(plain.function(plain.pack(X, U0_HAND, K_HAND), plain.parameters(np.zeros((2, 2, 1))))[1])
+    assert g_plain.ravel()[13:] == pytest.approx(np.zeros(6), abs=1e-12)  # the raw mean is satisfied
+    z[nlp.n_x_vars + 2 * nlp.n_block - 1] += 1.0  # episode 2's partial sum of sin p
+    g = np.asarray(nlp.function(z, nlp.parameters(np.zeros((2, 2, 1))))[1]).ravel()
+    assert g[19] == pytest.approx(1.0) and g[21] == pytest.approx(-0.5)
+    lo, hi = nlp.bounds()
+    phi_lo = lo[nlp.n_x_vars:].reshape(2, nlp.n_block)[:, -2:]
+    assert np.all(phi_lo == -np.inf) and np.all(hi[nlp.n_x_vars:].reshape(2, nlp.n_block)[:, -2:] == np.inf)
+
+
+def test_final_mean_function_must_map_the_state_to_a_column():
+    x = ca.SX.sym("x", 3)
+    with pytest.raises(ValueError, match="final_mean_function"):
+        problem(final_mean_function=ca.Function("wrong", [x], [x[0]]))
+
+
+
+def test_solve_respects_the_bounds_of_a_final_mean_function():
+    """Least effort from rest with phi = p(T): u = 0 (p(T) = 0) when phi is free or inside its bounds,
+    p(T) on the bound 1 when phi >= 1 is required."""
+    x = ca.SX.sym("x", 2)
+    end_position = ca.Function("p", [x], [x[0]])
+    ends = []
+    for bounds in ((-np.inf, np.inf), (-1.0, 1.0), (1.0, np.inf)):
+        nlp = EpisodeNLP(problem(feedback=Feedback("none", (0,), (1,)), initial_state=(0.0, 0.0),
+                                 final_mean_function=end_position, final_mean_bounds=bounds))
+        sol = nlp.solve(nlp.pack(np.zeros((2, 3, 1)), np.zeros((1, 3)), []), np.zeros((1, 2, 1)))
+        assert sol.success
+        ends.append(sol.X[0, -1, 0])
+    assert ends == pytest.approx([0.0, 0.0, 1.0], abs=1e-6)
+
+
 def test_pack_unpack_and_bounds():
     nlp = EpisodeNLP(problem(episodes=2, initial_state=(-1.0, np.nan), state_bounds=((-5, -6), (5, 6)),
                              gain_bounds=(0.0, (10.0, 20.0))))

@@ -7,7 +7,7 @@ import pytest
 from gaitstudy.runner.plan import load_plan
 
 STUDIES = sorted((Path(__file__).resolve().parents[2] / "studies").glob("*.yaml"))
-EXPECTED_JOBS = {"able_bodied": 1, "smoke": 4, "reaching": 7, "pareto_tta": 7, "pendulum_swingup": 12,
+EXPECTED_JOBS = {"able_bodied": 1, "smoke": 4, "reaching": 7, "pareto_tta": 7, "pendulum_swingup": 21,
                  "muscle_pendulum": 15}
 
 

@@ -17,6 +17,7 @@ from . import Integer, Iterations, NonNegative, Positive, RuleError, Section, re
 FEEDBACK = ("shared", "per_actuator", "none")
 SCHEMES = ("midpoint", "backward_euler")
 NOISE = ("gaussian", "uniform")
+TASK_CONSTRAINTS = ("mean", "circular_mean")
 #: Limits of the swing-up: nodes, episodes, and their product.
 SWINGUP_MAX_NODES, SWINGUP_MAX_EPISODES, SWINGUP_MAX_NODE_EPISODES = 3000, 1000, 30_000
 #: Limits of the muscle pendulum: nodes, episodes, and their product.
@@ -46,6 +47,12 @@ class SwingupOptions(Section):
     feedback: Literal[FEEDBACK] = Field(
         "shared", description="shared (u0 + Kp theta + Kd omega), per_actuator, or none (u = u0)")
     scheme: Literal[SCHEMES] = Field("midpoint", description="midpoint (eq 6.20) | backward_euler")
+    task_constraint: Literal[TASK_CONSTRAINTS] = Field(
+        "mean", description="mean: episode mean of [theta(T), omega(T)] = [pi/2, 0] (eq 6.17); circular_mean: "
+                            "episode means cos theta(T) = 0, sin theta(T) >= cos(circular_spread_rad), omega(T) = 0")
+    circular_spread_rad: NonNegative = Field(
+        0.05, lt=1.5, description="s of circular_mean (rad, < 1.5): mean sin theta(T) >= cos s, what episodes "
+                                  "all s from upright give (about an RMS deviation of s; 0: all exactly upright)")
     initial_guess: Literal["swing", "random"] = Field("swing", description="swing or random (seeded); "
                                                                             "used without a guess file")
     length_m: Positive = Field(0.6, description="pendulum length l (m)")
