@@ -31,7 +31,7 @@ from ..model.parameter_vector import ParameterLayout
 from . import objectives
 from .problem import GaitProblem
 from .solution import SIGNALS
-from .structure import MetabolicMuscles, NLPStructure, canonical_json, structure_of
+from .structure import MetabolicMuscles, NLPStructure, model_part, structure_of
 from .tracking import TRACKED, TrackingData, winter_data
 from .transcription import DecisionLayout, Periodicity, collocate, collocation_phases, cycle_fraction
 
@@ -154,9 +154,7 @@ class BuiltNLP:
 def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
     """Build the NLP of ``structure``; ``model`` (any model of that structure) only lends its
     symbolic Functions and is not kept.  ``solver.compile``: the NLP functions as cached C."""
-    actuation, side, *constants = model.structure_key()
-    if (actuation, side, canonical_json(constants), model.np) != (
-            structure.actuation, structure.prosthesis_side, structure.model_constants, structure.np):
+    if model_part(model) != structure.model_part:
         raise ValueError("build: the model does not have the structure's model part")
     start = time.perf_counter()
     s, n = structure, structure.nodes
@@ -276,11 +274,9 @@ def parameter_vector(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem, speed: 
     return P
 
 
-def variable_bounds(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, np.ndarray]:
-    """Bounds on z: the model's state and control bounds (problem.bounds override by name) at every
-    point, hip x at point 0 pinned to 0, the duration fixed or within duration_bounds_s."""
-    check_structure(nlp, model, problem)
-    n = problem.nodes
+def point_bounds(model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, ...]:
+    """(x lower, x upper, u lower, u upper) at one point: the model's bounds, problem.bounds override
+    by name (KeyError for a name that is neither a state nor a control)."""
     xlo, xhi = model.state_bounds()
     ulo, uhi = model.control_bounds()
     for name, (lo, hi) in problem.bounds.items():
@@ -292,6 +288,15 @@ def variable_bounds(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem) -> tuple
             ulo[i], uhi[i] = lo, hi
         else:
             raise KeyError(f"bounds: unknown state or control {name!r}")
+    return xlo, xhi, ulo, uhi
+
+
+def variable_bounds(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds on z: the model's state and control bounds (problem.bounds override by name) at every
+    point, hip x at point 0 pinned to 0, the duration fixed or within duration_bounds_s."""
+    check_structure(nlp, model, problem)
+    n = problem.nodes
+    xlo, xhi, ulo, uhi = point_bounds(model, problem)
     Xlo, Xhi = np.tile(xlo[:, None], n), np.tile(xhi[:, None], n)
     Xlo[HIP_X, 0] = Xhi[HIP_X, 0] = 0.0
     vlo = np.full((model.nx, n), -np.inf)

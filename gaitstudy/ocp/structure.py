@@ -111,6 +111,18 @@ class NLPStructure:
         """SHA-256 (hex) of the canonical JSON: the identity of the built NLP."""
         return hashlib.sha256(self.to_json().encode()).hexdigest()
 
+    @property
+    def model_part(self) -> tuple:
+        """(actuation, prosthesis side, model constants, length of p): what :func:`model_part` of
+        a model must equal for the model to lend its Functions to a build."""
+        return (self.actuation, self.prosthesis_side, self.model_constants, self.np)
+
+
+def model_part(model: Gait2D) -> tuple:
+    """The model's share of a structure (NLPStructure.model_part)."""
+    actuation, side, *constants = model.structure_key()
+    return (actuation, side, canonical_json(constants), model.np)
+
 
 def structure_of(model: Gait2D, problem: GaitProblem) -> NLPStructure:
     """The structure of the NLP that solves ``problem`` for ``model`` (a pure function)."""
