@@ -75,9 +75,10 @@ import numpy as np
 from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator,
                       model_validator)
 
+from ..tasks import TASKS as TASK_TABLE
 from .loader import StudyError, line_of
 
-TASKS = ("gait", "reaching", "pendulum_swingup", "muscle_pendulum")
+TASKS = tuple(TASK_TABLE)
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MAX_VALUES = 10_000
 MAX_JOBS = 100_000

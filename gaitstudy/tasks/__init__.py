@@ -13,6 +13,7 @@ from pydantic import BaseModel
 from .base import JobResult, TaskError
 from .options import parse
 from .options.gait import GaitOptions
+from .options.noisy_gait import NoisyGaitOptions
 from .options.pendulum import MuscleOptions, SwingupOptions
 from .options.reaching import ReachingOptions
 
@@ -44,6 +45,7 @@ class Task:
 
 TASKS = {task.name: task for task in (
     Task("gait", GaitOptions, "gait", "solve", subjects=True),
+    Task("noisy_gait", NoisyGaitOptions, "noisy_gait", "solve", subjects=True),
     Task("reaching", ReachingOptions, "reaching", "solve"),
     Task("pendulum_swingup", SwingupOptions, "pendulum", "solve_swingup"),
     Task("muscle_pendulum", MuscleOptions, "pendulum", "solve_muscle_pendulum"),
