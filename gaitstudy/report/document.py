@@ -7,7 +7,8 @@
                           termination (status x condition), replicates (with replicates); gait with
                           replicates: best_metabolic (Table IX analogue), muscle_use
   report/figures/*.png    gait: joint_angles, joint_moments, grf, muscle_forces, joint_contact_forces,
-                          stick_figure, figure18; other tasks: task_trajectories; pareto_front;
+                          stick_figure, figure18; noisy_gait: foot_clearance, walk_curves,
+                          thigh_excitations (walks.py); other tasks: task_trajectories; pareto_front;
                           condition_comparison (the tested outcomes); gait with replicates:
                           best_joint_angles, best_excitations (figure 36 analogue)
   report/motion/*.mot     with motion=True: each analysed job's trajectory for OpenSim (mot.py)
@@ -31,6 +32,7 @@ from . import figures, tables
 from . import statistics as st
 from .mot import write_mot
 from .series import load_series, series_figure
+from .walks import WALK_FIGURES, load_walk
 from .results import (
     ReportError,
     StudyResults,
@@ -51,6 +53,9 @@ FIGURE_TITLES = {
     "condition_comparison": "Outcomes per condition (mean ± SD; *: significant against the reference)",
     "pareto_front": "Pareto front",
     "task_trajectories": "States and controls over time",
+    "foot_clearance": "Heel and toe height over the cycle, mean ± SD over the simulated intervals (figure 44)",
+    "walk_curves": "Joint angles and moments, mean ± SD over the simulated intervals (figure 47)",
+    "thigh_excitations": "Vasti and hamstrings excitations, mean ± SD over the simulated intervals (figures 48-49)",
     "best_joint_angles": "Joint angles of the best solution of each final condition (figure 36 analogue)",
     "best_excitations": "Muscle excitations of the best solution of each final condition (figure 36 analogue)",
 }
@@ -217,9 +222,14 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
 
     doc.add("## Figures", "")
     made = []
-    groups, notes = analysed_trajectories(results, analysis, load_trajectory if gait else load_series)
+    task = results.meta.get("task", "gait")
+    loader = {"gait": load_trajectory, "noisy_gait": load_walk}.get(task, load_series)
+    groups, notes = analysed_trajectories(results, analysis, loader)
     doc.notes(notes)
-    if gait:
+    if task == "noisy_gait":
+        for kind, draw in WALK_FIGURES.items():
+            made.append((kind, *draw(groups, root / "figures" / f"{kind}.png")))
+    elif gait:
         for kind in figures.GAIT_FIGURES:
             made.append((kind, *figures.gait_figure(groups, kind, root / "figures" / f"{kind}.png")))
         made.append(("stick_figure", *figures.stick_figure(groups, root / "figures" / "stick_figure.png")))
