@@ -7,6 +7,7 @@ variables and constraints, build s (symbolic NLP, exact-Hessian IPOPT set up), I
 solve s, ms per iteration, objective (N m)^2.  The last row gives the exponents b of time ~ N_s^b
 fitted by least squares in log-log to the build time, the solve time and the time per iteration
 (iteration counts differ between sizes, the time per iteration is the cost of one Newton step).
+Then the noisy gait of section 6.5 against the number of half cycles (:mod:`.noisy_gait`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from ..ocp.stochastic import sample_noise
 from ..tasks.options import parse
 from ..tasks.options.pendulum import SwingupOptions
 from ..tasks.pendulum import swingup_guess, swingup_nlp
+from . import noisy_gait
 
 EPISODES = (20, 50, 100)
 SIGMA_RAD_PER_S2 = 1.0
@@ -41,12 +43,12 @@ def run() -> list[dict]:
         build = time.perf_counter() - start
         noise = SIGMA_RAD_PER_S2 * sample_noise(0, n, nlp.N - 1, 1, "gaussian")
         sol = nlp.solve(nlp.pack(np.repeat(X[:, :, None], n, axis=2), U0, np.zeros(nlp.nk)), noise)
-        rows.append({"episodes": n, "variables": nlp.size, "constraints": nlp.n_constraints, "build s": build,
+        rows.append({"problem": "swing-up", "episodes": n, "variables": nlp.size, "constraints": nlp.n_constraints, "build s": build,
                      "status": sol.status, "iterations": sol.iterations, "solve s": sol.wall_time_s,
                      "ms per iteration": 1e3 * sol.wall_time_s / max(sol.iterations, 1),
                      "objective": sol.objective})
     logn = np.log([r["episodes"] for r in rows])
     fit = {key: float(np.polyfit(logn, np.log([r[key] for r in rows]), 1)[0])
            for key in ("build s", "solve s", "ms per iteration")}
-    rows.append({"episodes": "exponent b (time ~ N_s^b)", **fit})
-    return rows
+    rows.append({"problem": "swing-up", "episodes": "exponent b (time ~ N_s^b)", **fit})
+    return rows + noisy_gait.rows()
