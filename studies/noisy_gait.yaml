@@ -1,0 +1,29 @@
+# noisy_gait: section 6.5 (chapter VI). The torque-driven model walks 10 consecutive half cycles
+# (30 points each, backward Euler) under uniform noise on the six joint moments, one value per point
+# and joint (one sample, noise seed 0, scaled by the amplitude), with one open-loop torque profile
+# that every half cycle repeats (mirrored) and one shared PD feedback (eq 6.29); objective eq 6.30
+# (tracking of Winter's joint angles, GRFs and duration, plus W_torque = 0.001 times the mean squared
+# torque), periodic through eq 6.32.
+# Noise continuation: amplitude 0 (the deterministic gait, repeated; gains held at 0) warm-starts
+# 0.1 N m, and so on up to 100 N m; a level that fails ends the chain (on_guess_failure: skip).
+# Outcomes: swing clearance (mean and extremes over the 10 swings, scuff fraction), gains, objective;
+# report figure foot_clearance: heel and toe height curves per amplitude (figure 44).
+name: noisy_gait
+description: section 6.5, torque-driven gait over 10 half cycles under joint-moment noise, 0-100 N m
+task: noisy_gait
+options:
+  model: {preset: gait2d_torques}
+  problem:
+    nodes: 30
+    cycle: half
+    scheme: backward_euler
+    speed_m_per_s: 1.325
+    weights: {tracking: 1.0, effort: 0.001}
+  start: {guess: standing}
+  noise: {cycles: 10, distribution: uniform, feedback: shared, seed: 0}
+factors:
+  - name: amplitude
+    path: noise.amplitude_nm
+    values: [0.0, 0.1, 0.5, 1.0, 5.0, 10.0, 20.0, 50.0, 100.0]
+    chain: true
+on_guess_failure: skip
