@@ -1,6 +1,6 @@
 # noisy_tta: section 6.6 (chapter VI). The muscle-driven model, able-bodied and with the right-side
 # transtibial prosthesis (ankle spring 600 N m/rad, damper 15 N m s/rad, three muscles removed),
-# walks 10 consecutive full cycles (60 points each, backward Euler) under uniform noise on the hip
+# walks 5 consecutive full cycles (60 points each, backward Euler; the text: 10, see below) under uniform noise on the hip
 # and knee moments; the excitations follow eq 6.29 with one position and one velocity gain for all
 # muscles (feedback of each muscle's stretch, gaitstudy/ocp/multicycle.py); objective eq 6.33
 # (W_effort 10, chapter III's) with regularisation W_reg = 1e-4: the text's W_reg = 1 makes J_reg
@@ -9,9 +9,12 @@
 # is 7 % of the effort term.  The deterministic able-bodied gait
 # warm-starts the deterministic TTA gait; each warm-starts its noise continuation 0.1, 1, 10 N m.
 # Outcome: the co-contraction index of eq 6.34 (vasti, hamstrings, first 40 % of each side's
-# cycle) per side, mean and SD over the 10 cycles.
+# cycle) per side, mean and SD over the cycles.
+# 10 cycles (30 972 variables, 39 600 constraints) measured here: build 273 s, 3.0 GB, the first
+# series solve 127 iterations in 1273 s (10 s per iteration, the other core busy), so the eight jobs
+# would take hours; 5 cycles keep the study within a session.
 name: noisy_tta
-description: section 6.6, muscle-driven ABLE and TTA gait over 10 cycles under hip and knee moment noise
+description: section 6.6, muscle-driven ABLE and TTA gait over 5 cycles under hip and knee moment noise
 task: noisy_gait
 options:
   model: {preset: gait2d}
@@ -23,7 +26,7 @@ options:
     weights: {effort: 10.0, regularisation: 1.0e-4}
   start: {guess: standing}
   solver: {max_iter: 1000}
-  noise: {cycles: 10, distribution: uniform, feedback: shared, seed: 0, joints: [hip_r, knee_r, hip_l, knee_l],
+  noise: {cycles: 5, distribution: uniform, feedback: shared, seed: 0, joints: [hip_r, knee_r, hip_l, knee_l],
           max_gain_p: 10.0, max_gain_d: 1.0}
 factors:
   - name: model

@@ -35,7 +35,10 @@ Objective (eq 6.30, 6.33; the terms of objectives.py over the whole series, time
   Eq 6.30's duration term reads (T_tot - N_s T_m)^2 / sd_T^2; its weight would grow as N_s^2 while the
   tracking is averaged, so that the convergence analysis over N_s compared different problems.  The
   mean cycle duration is used instead (equal for N_s = 1).
-Muscle excitations u (total) are held in [0, 1] (0 for removed muscles) by path constraints.
+Muscle excitations: the total u of the muscles present is held in [0, 1] by path constraints, and
+their open loop u0 only within [-1, 2] (removed muscles: u0 = u = 0).  Bounding u0 to [0, 1] as well
+duplicates the path constraint wherever the feedback is zero (without noise, gains 0): IPOPT then
+left the repeated optimum of a C = 2 series (0.1486) for worse points (0.159-0.168).
 
 NLP parameters P = [ model p | speed | weights | track_mean, track_sd (10 C n) | duration mean, sd |
 noise (n_w C n) ], so one built solver serves every amplitude, seed and subject of a structure.
@@ -65,6 +68,7 @@ from .transcription import cycle_fraction, point_phases
 FEEDBACK = ("shared", "none")
 MULTICYCLE_TERMS = ("tracking", "effort", "regularisation")
 NOISE_ROW0 = layout.NQ + 3  # equation-of-motion row of the first joint (hip_r)
+OPEN_LOOP_RANGE = (-1.0, 2.0)  # bounds of a muscle's open-loop u0 (the total u has the path constraints)
 
 
 @dataclass(frozen=True)
@@ -194,6 +198,11 @@ def total_controls(s: MultiCycleStructure, model: Gait2D, X, U0, k, p):
     return u
 
 
+def _present_muscles(model: Gait2D) -> list[int]:
+    """Indices of the muscles a prosthesis has not removed (excitation upper bound 1)."""
+    return np.flatnonzero(model.control_bounds()[1] > 0).tolist()
+
+
 def _closure_permutation(s: MultiCycleStructure):
     """The state permutation of S^C: the mirror when C is an odd number of half cycles, else None."""
     return layout.mirror_permutation(s.gait.muscle_driven)["x"] if s.half and s.cycles % 2 else None
@@ -293,7 +302,8 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
             u_next = ca.horzcat(U[:, 1:], u_first)
             terms[term] = objectives.regularisation(X[1:, :], x_next[1:, :], U, u_next) / C ** 2
     objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(g_s.weighted))
-    path = [ca.vec(U)] if g_s.muscle_driven else []
+    present = _present_muscles(model) if g_s.muscle_driven else []
+    path = [ca.vec(U[present, :])] if present else []
     g = ca.vertcat(ca.vec(F), *path)
     names = list(terms)
     term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
@@ -310,7 +320,7 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
     f_sx, g_sx = oracle(_scale(s) * zs, ps)
     solver = ca.nlpsol("multicycle", "ipopt", {"x": zs, "p": ps, "f": f_sx, "g": g_sx},
                        g_s.solver.ipopt_options())
-    n_path = g_s.nu * s.nodes if g_s.muscle_driven else 0
+    n_path = len(present) * s.nodes
     return BuiltMultiCycle(s, solver, nlp_function, term_function, signal_function, g_s.nx * s.nodes, n_path,
                            time.perf_counter() - start)
 
@@ -349,9 +359,12 @@ def parameter_vector(nlp: BuiltMultiCycle, model: Gait2D, problem: GaitProblem, 
 
 def variable_bounds(nlp: BuiltMultiCycle, model: Gait2D, problem: GaitProblem, gain_limits) -> tuple:
     """Bounds on z: nlp.point_bounds at every point (hip x of the first point pinned to 0), u0 within
-    the control bounds, each T_c fixed or within duration_bounds_s, |k_i| <= gain_limits[i]."""
+    the control bounds (muscles present: OPEN_LOOP_RANGE, module docstring), each T_c fixed or within
+    duration_bounds_s, |k_i| <= gain_limits[i]."""
     s = nlp.structure
     xlo, xhi, ulo, uhi = point_bounds(model, problem)
+    if nlp.n_path:
+        ulo, uhi = np.where(uhi > 0, OPEN_LOOP_RANGE[0], 0.0), np.where(uhi > 0, OPEN_LOOP_RANGE[1], 0.0)
     Xlo, Xhi = np.tile(xlo[:, None], s.nodes), np.tile(xhi[:, None], s.nodes)
     Xlo[HIP_X, 0] = Xhi[HIP_X, 0] = 0.0
     tlo, thi = ((problem.duration_s, problem.duration_s) if problem.duration_s is not None
@@ -364,12 +377,10 @@ def variable_bounds(nlp: BuiltMultiCycle, model: Gait2D, problem: GaitProblem, g
 
 
 def constraint_bounds(nlp: BuiltMultiCycle, model: Gait2D) -> tuple[np.ndarray, np.ndarray]:
-    """Dynamics rows = 0; muscle excitations within their control bounds at every point."""
+    """Dynamics rows = 0; the excitations of the muscles present within [0, 1] at every point."""
     lo, hi = np.zeros(nlp.n_dynamics), np.zeros(nlp.n_dynamics)
     if nlp.n_path:
-        ulo, uhi = model.control_bounds()
-        n = nlp.structure.nodes
-        lo, hi = np.concatenate([lo, np.tile(ulo, n)]), np.concatenate([hi, np.tile(uhi, n)])
+        lo, hi = np.concatenate([lo, np.zeros(nlp.n_path)]), np.concatenate([hi, np.ones(nlp.n_path)])
     return lo, hi
 
 

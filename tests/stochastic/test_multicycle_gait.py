@@ -122,3 +122,21 @@ def test_muscle_feedback_is_the_stretch_in_optimal_fibre_lengths():
     assert A[m, :3] == pytest.approx(0.0)
     assert A[layout.MUSCLES.index("soleus_r")] == pytest.approx(0.0)
     assert np.abs(A[layout.MUSCLES.index("vasti_r"), 1]) > 0
+
+
+def test_muscle_excitations_are_bounded_through_the_total_control():
+    """With a right prosthesis: path rows hold the total u of the 13 muscles present in [0, 1]; their
+    u0 may leave [0, 1] (OPEN_LOOP_RANGE), the removed muscles' u0 is 0."""
+    model = Gait2D(parse(GaitOptions, {"model": {"prosthesis": {"side": "right"}}}).parameters())
+    problem = parse(GaitOptions, {"problem": {"nodes": 4, "weights": {"effort": 1.0}}}).gait_problem()
+    nlp = multicycle.built_multicycle(model, problem, 2, ("hip_r",), "shared")
+    assert nlp.n_path == 13 * 8
+    lo, hi = multicycle.constraint_bounds(nlp, model)
+    assert (lo[nlp.n_dynamics:] == 0).all() and (hi[nlp.n_dynamics:] == 1).all()
+    zlo, zhi = multicycle.variable_bounds(nlp, model, problem, [1.0, 1.0])
+    U0lo, U0hi = (nlp.decision.unpack(b)[1] for b in (zlo, zhi))
+    removed = [layout.MUSCLES.index(f"{m}_r") for m in layout.PROSTHESIS_REMOVED_MUSCLES]
+    assert (U0lo[removed] == 0).all() and (U0hi[removed] == 0).all()
+    present = [m for m in range(layout.NM) if m not in removed]
+    assert (U0lo[present] == multicycle.OPEN_LOOP_RANGE[0]).all()
+    assert (U0hi[present] == multicycle.OPEN_LOOP_RANGE[1]).all()
