@@ -110,8 +110,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     attempts.append({"start": source, "status": res.status, "iterations": res.iterations,
                      "wall_time_s": res.wall_time_s, "objective": res.objective})
     header = {"task": TASK, "options": opts.model_dump(mode="json"), "seed": seed, "noise_seed": noise_seed,
-              "status": res.status,
-              "success": res.success, "objective": res.objective, "terms": res.terms,
+              "status": res.status, "success": res.success, "objective": res.objective, "terms": res.terms,
               "weights": dict(problem.weights), "outcomes": outcomes, "cycles": s.cycles,
               "nodes": s.gait.nodes, "cycle": s.gait.cycle, "speed_m_per_s": problem.speed_m_per_s,
               "noise_joints": list(s.noise_joints), "gains": ["kp", "kd"][:s.n_gains],
@@ -125,9 +124,9 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
               "build_time_s": nlp.setup_s, "ipopt_options": problem.solver.ipopt_options()}
     return JobResult(status=res.status, success=res.success,
                      iterations=res.iterations + sum(c.iterations for c in chain),
-                     wall_time_s=res.wall_time_s + sum(c.wall_time_s for c in chain), objective=res.objective, terms=res.terms,
-                     weights=dict(problem.weights), outcomes=outcomes, attempts=attempts, solver=solver,
-                     save=_writer(arrays, header))
+                     wall_time_s=res.wall_time_s + sum(c.wall_time_s for c in chain),
+                     objective=res.objective, terms=res.terms, weights=dict(problem.weights),
+                     outcomes=outcomes, attempts=attempts, solver=solver, save=_writer(arrays, header))
 
 
 def _template(model: Gait2D, problem, res: multicycle.MultiCycleResult) -> Solution:
