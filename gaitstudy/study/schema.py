@@ -75,10 +75,11 @@ import numpy as np
 from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator,
                       model_validator)
 
-from ..tasks import TASKS as TASK_TABLE
 from .loader import StudyError, line_of
 
-TASKS = tuple(TASK_TABLE)
+#: The task names of gaitstudy.tasks.TASKS, spelt here so the schema (and the report) import no task
+#: code; tests/study/test_schema.py checks that they agree.
+TASKS = ("gait", "noisy_gait", "reaching", "pendulum_swingup", "muscle_pendulum")
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MAX_VALUES = 10_000
 MAX_JOBS = 100_000

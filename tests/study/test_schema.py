@@ -212,3 +212,10 @@ def test_bad_analysis_block_is_located(tmp_path, old, new, expected):
     text = GOOD.replace("reference: ABLE\n", ANALYSIS)
     assert old in text
     assert expected in error_of(write(tmp_path, text.replace(old, new, 1)))
+
+
+def test_the_schema_names_every_task():
+    from gaitstudy.study.schema import TASKS as SCHEMA_TASKS
+    from gaitstudy.tasks import TASKS
+
+    assert SCHEMA_TASKS == tuple(TASKS)

@@ -19,12 +19,13 @@ from gaitstudy.tasks import TASKS, TaskError, task_module
 from gaitstudy.tasks.options import OptionsError, Section, parse
 from gaitstudy.tasks.options.gait import (ContactOptions, GaitOptions, MuscleConstantOptions,
                                           PassiveOptions, ProblemOptions, ProsthesisOptions, SolverOptions)
+from gaitstudy.tasks.options.noisy_gait import NoisyGaitOptions
 from gaitstudy.tasks.options.pendulum import MuscleOptions, SwingupOptions
 from gaitstudy.tasks.options.reaching import ReachingOptions
 
 STUDIES = sorted(Path(__file__).resolve().parents[2].joinpath("studies").glob("*.yaml"))
-MODELS = {"gait": GaitOptions, "reaching": ReachingOptions, "pendulum_swingup": SwingupOptions,
-          "muscle_pendulum": MuscleOptions}
+MODELS = {"gait": GaitOptions, "noisy_gait": NoisyGaitOptions, "reaching": ReachingOptions,
+          "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions}
 
 
 def issue_paths(model, options) -> list[str]:
@@ -81,6 +82,9 @@ def test_example_options_are_accepted_and_build_what_the_task_solves(study, tmp_
             assert built.problem == opts.gait_problem()
             assert built.params.body.height_m == pytest.approx(job.spec["subject"]["height_m"])
             assert (built.params.prosthesis is None) == (opts.model.prosthesis is None)
+        elif plan.study.task == "noisy_gait":
+            assert opts.gait_problem().scheme == "backward_euler"
+            assert opts.parameters(job.spec["subject"]).actuation == opts.model.actuation
         elif plan.study.task == "reaching":
             from gaitstudy.tasks.reaching import initial_guess
             assert initial_guess(opts, 0).size == 8 * opts.nodes
