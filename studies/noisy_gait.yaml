@@ -8,6 +8,11 @@
 # 0.1 N m, and so on up to 100 N m; a level that fails ends the chain (on_guess_failure: skip).
 # Outcomes: swing clearance (mean and extremes over the 10 swings, scuff fraction), gains, objective;
 # report figure foot_clearance: heel and toe height curves per amplitude (figure 44).
+# Measured (2026-12-15, 2 cores shared with other runs): 9 of 9 solved in 59 min (50 and 100 N m:
+# 1529 and 2925 iterations, 53 min of it; the others 11-155 s).  Lowest mid-swing clearance 0.83 mm
+# without noise (the text: exactly zero); the highest swing grows with the amplitude (1.7, 6.5, 11,
+# 35 mm at 1, 5, 10, 20 N m) but the mean does not: from 5 N m on 30-70 % of the swings scuff the
+# ground (all at 50 and 100 N m), where the text finds the clearance growing.
 name: noisy_gait
 description: section 6.5, torque-driven gait over 10 half cycles under joint-moment noise, 0-100 N m
 task: noisy_gait

@@ -13,6 +13,10 @@
 # 10 cycles (30 972 variables, 39 600 constraints) measured here: build 273 s, 3.0 GB, the first
 # series solve 127 iterations in 1273 s (10 s per iteration, the other core busy), so the eight jobs
 # would take hours; 5 cycles keep the study within a session.
+# Measured (2026-12-15, 2 cores shared with other runs): 8 of 8 solved in 46 min.  Co-contraction on
+# the prosthesis (right) side: TTA 28.8-29.7 % against ABLE 51.5-53.2 % at every amplitude (the
+# text: 63-69 % against 33 %, not reproduced); the prosthesis-side hamstrings are more active in
+# mid-stance, the vasti nearly silent there.  Gains of order 1e-2 (TTA), as the text reports.
 name: noisy_tta
 description: section 6.6, muscle-driven ABLE and TTA gait over 5 cycles under hip and knee moment noise
 task: noisy_gait
