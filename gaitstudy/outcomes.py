@@ -88,7 +88,7 @@ class Cycle:
         return self.phases * self.T
 
 
-def _mirror(name: str, value: np.ndarray, d: float) -> np.ndarray:
+def mirror_signal(name: str, value: np.ndarray, d: float) -> np.ndarray:
     """``value`` with left and right swapped (horizontal contact positions moved forward by d)."""
     rows = value.shape[0]
     if name == "contact_positions":
@@ -106,7 +106,7 @@ def full_cycle(sol: Solution) -> Cycle:
     d = sol.speed_m_per_s * sol.T / 2.0
     names = ("joint_angles", "joint_velocities", "joint_moments", "grf_bw", "controls",
              "contact_positions")
-    signals = {k: np.hstack([sol.signals[k], _mirror(k, sol.signals[k], d)])
+    signals = {k: np.hstack([sol.signals[k], mirror_signal(k, sol.signals[k], d)])
                for k in names if k in sol.signals}
     return Cycle(np.concatenate([sol.phases, sol.phases + 0.5]), sol.T, signals)
 

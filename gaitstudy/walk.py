@@ -50,7 +50,7 @@ def interval_solutions(template: Solution, cycles: int, X: np.ndarray, U: np.nda
         sig = {k: np.asarray(v)[:, cols] for k, v in signals.items()}
         if half and c % 2:
             Xc, Uc = Xc[perms["x"]], Uc[perms["u"]]
-            sig = {k: outcomes._mirror(k, v, 0.0) for k, v in sig.items()}
+            sig = {k: outcomes.mirror_signal(k, v, 0.0) for k, v in sig.items()}
         out.append(replace(template, X=Xc, U=Uc, T=float(durations[c]), signals=sig))
     return out
 
