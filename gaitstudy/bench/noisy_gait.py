@@ -15,7 +15,7 @@ import time
 from dataclasses import replace
 
 from .. import walk
-from ..model import Gait2D
+from ..model import Gait2D, layout
 from ..ocp import multicycle
 from ..ocp.solve import solve_gait
 from ..ocp.stochastic import sample_noise
@@ -36,7 +36,7 @@ def rows() -> list[dict]:
     out = []
     for cycles in CYCLES:
         began = time.perf_counter()
-        nlp = multicycle.build(multicycle.multicycle_structure(model, problem, cycles, multicycle.layout.JOINTS,
+        nlp = multicycle.build(multicycle.multicycle_structure(model, problem, cycles, layout.JOINTS,
                                                                "shared"), model)
         build_s = time.perf_counter() - began
         z = multicycle.tile(nlp.structure, start.X, start.U, [start.T], problem.speed_m_per_s)

@@ -203,9 +203,10 @@ def _present_muscles(model: Gait2D) -> list[int]:
     return np.flatnonzero(model.control_bounds()[1] > 0).tolist()
 
 
-def _closure_permutation(s: MultiCycleStructure):
-    """The state permutation of S^C: the mirror when C is an odd number of half cycles, else None."""
-    return layout.mirror_permutation(s.gait.muscle_driven)["x"] if s.half and s.cycles % 2 else None
+def _closure_permutation(s: MultiCycleStructure, part: str = "x"):
+    """The permutation of S^C on the states ('x') or controls ('u'): the mirror when C is an odd
+    number of half cycles, else None."""
+    return layout.mirror_permutation(s.gait.muscle_driven)[part] if s.half and s.cycles % 2 else None
 
 
 def _closure(s: MultiCycleStructure, x, distance):
@@ -297,9 +298,8 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
             terms[term] = ca.dot(weights_t, ca.sum1(U * U)) / g_s.nu
         elif term == "regularisation":
             x_next = ca.horzcat(X[:, 1:], _closure(s, X[:, 0], par["speed"] * total))
-            perm = layout.mirror_permutation(g_s.muscle_driven)["u"].tolist()
-            u_first = U[perm, 0] if s.half and C % 2 else U[:, 0]
-            u_next = ca.horzcat(U[:, 1:], u_first)
+            perm = _closure_permutation(s, "u")
+            u_next = ca.horzcat(U[:, 1:], U[:, 0] if perm is None else U[perm.tolist(), 0])
             terms[term] = objectives.regularisation(X[1:, :], x_next[1:, :], U, u_next) / C ** 2
     objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(g_s.weighted))
     present = _present_muscles(model) if g_s.muscle_driven else []
@@ -376,7 +376,7 @@ def variable_bounds(nlp: BuiltMultiCycle, model: Gait2D, problem: GaitProblem, g
     return lo, hi
 
 
-def constraint_bounds(nlp: BuiltMultiCycle, model: Gait2D) -> tuple[np.ndarray, np.ndarray]:
+def constraint_bounds(nlp: BuiltMultiCycle) -> tuple[np.ndarray, np.ndarray]:
     """Dynamics rows = 0; the excitations of the muscles present within [0, 1] at every point."""
     lo, hi = np.zeros(nlp.n_dynamics), np.zeros(nlp.n_dynamics)
     if nlp.n_path:
@@ -404,7 +404,7 @@ def solve(nlp: BuiltMultiCycle, model: Gait2D, problem: GaitProblem, z0: np.ndar
           gain_limits) -> MultiCycleResult:
     """Run IPOPT from z0 (clipped to the bounds) under ``noise`` (n_w, C n)."""
     lbz, ubz = variable_bounds(nlp, model, problem, gain_limits)
-    lbg, ubg = constraint_bounds(nlp, model)
+    lbg, ubg = constraint_bounds(nlp)
     d = _scale(nlp.structure)
     P = parameter_vector(nlp, model, problem, noise)
     start = time.perf_counter()

@@ -36,11 +36,25 @@ def prepare(options: dict, subject: Optional[dict]) -> GaitJob:
     """The model of ``subject`` and the problem of ``options`` (parsed by GaitOptions: a TaskError names
     the option; a subject the model refuses is a TaskError naming 'subject')."""
     opts = parse(GaitOptions, options)
+    return GaitJob(subject_parameters(opts, subject), opts.gait_problem(), opts.start.guess, opts.start.speeds)
+
+
+def subject_parameters(opts: GaitOptions, subject: Optional[dict]) -> ModelParameters:
+    """The model parameters of ``subject`` under ``opts`` (a subject the model refuses is a TaskError
+    naming 'subject')."""
     try:
-        params = opts.parameters(subject)
+        return opts.parameters(subject)
     except ParameterError as exc:
         raise TaskError(f"subject: {exc}") from None
-    return GaitJob(params, opts.gait_problem(), opts.start.guess, opts.start.speeds)
+
+
+def start_chain(model: Gait2D, problem: GaitProblem, guess: str, speeds: tuple, seed: int,
+                random_start: bool) -> tuple[list[Solution], str]:
+    """The speed continuation from the start guess (``random_start`` replaces a guess that is not
+    random by 'random', seeded by ``seed``) and its description 'guess -> speed -> ...'."""
+    kind = guess if guess in RANDOM_GUESSES or not random_start else "random"
+    chain = speed_continuation(model, problem, speeds, guess=kind, seed=seed)
+    return chain, " -> ".join([kind] + [f"{s:g} m/s" for s in (*speeds, problem.speed_m_per_s)])
 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
@@ -54,9 +68,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
         chain = [solve_gait(model, job.problem, guess=Solution.load(guess), seed=seed)]
         start = "trajectory of the guess job"
     else:
-        kind = job.guess if job.guess in RANDOM_GUESSES or not random_start else "random"
-        chain = speed_continuation(model, job.problem, job.speeds, guess=kind, seed=seed)
-        start = " -> ".join([kind] + [f"{s:g} m/s" for s in (*job.speeds, job.problem.speed_m_per_s)])
+        chain, start = start_chain(model, job.problem, job.guess, job.speeds, seed, random_start)
     sol = chain[-1]
     return JobResult(
         status=sol.status, success=sol.success, iterations=sum(s.iterations for s in chain),

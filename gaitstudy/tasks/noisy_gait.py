@@ -31,14 +31,13 @@ import casadi as ca
 import numpy as np
 
 from .. import walk
-from ..model import Gait2D, ParameterError
+from ..model import Gait2D
 from ..npz import write_npz
 from ..ocp import multicycle
-from ..ocp.continuation import speed_continuation
-from ..ocp.guess import RANDOM_GUESSES
 from ..ocp.solution import Solution
 from ..ocp.stochastic import sample_noise
 from .base import JobResult, TaskError
+from .gait import start_chain, subject_parameters
 from .options import parse
 from .options.noisy_gait import NoisyGaitOptions
 
@@ -64,24 +63,11 @@ def load_start(path: Path, nlp: multicycle.BuiltMultiCycle, speed: float) -> np.
         raise TaskError(f"task guess '{path}': {err}") from None
 
 
-def _deterministic(model: Gait2D, opts: NoisyGaitOptions, seed: int, random_start: bool):
-    """The one-interval gait of options.start (as the gait task solves it) and a description."""
-    kind = opts.start.guess
-    if random_start and kind not in RANDOM_GUESSES:
-        kind = "random"
-    chain = speed_continuation(model, opts.gait_problem(), opts.start.speeds, guess=kind, seed=seed)
-    start = " -> ".join([kind] + [f"{s:g} m/s" for s in (*opts.start.speeds, opts.problem.speed_m_per_s)])
-    return chain, start
-
-
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
           random_start: bool = False) -> JobResult:
     """Solve the noisy series of ``options`` under the noise of ``seed`` (module docstring)."""
     opts = parse(NoisyGaitOptions, options)
-    try:
-        model = Gait2D(opts.parameters(subject))
-    except ParameterError as exc:
-        raise TaskError(f"subject: {exc}") from None
+    model = Gait2D(subject_parameters(opts, subject))
     problem, noise_opts = opts.gait_problem(), opts.noise
     nlp = multicycle.built_multicycle(model, problem, noise_opts.cycles, noise_opts.joints, noise_opts.feedback)
     s = nlp.structure
@@ -89,7 +75,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     if guess is not None:
         z0, source = load_start(guess, nlp, problem.speed_m_per_s), "trajectory of the guess job"
     else:
-        chain, source = _deterministic(model, opts, seed, random_start)
+        chain, source = start_chain(model, problem, opts.start.guess, opts.start.speeds, seed, random_start)
         last = chain[-1]
         attempts.append({"deterministic_interval": [{"speed_m_per_s": c.speed_m_per_s, "status": c.status,
                                                     "iterations": c.iterations, "wall_time_s": c.wall_time_s}

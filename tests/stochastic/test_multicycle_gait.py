@@ -131,7 +131,7 @@ def test_muscle_excitations_are_bounded_through_the_total_control():
     problem = parse(GaitOptions, {"problem": {"nodes": 4, "weights": {"effort": 1.0}}}).gait_problem()
     nlp = multicycle.built_multicycle(model, problem, 2, ("hip_r",), "shared")
     assert nlp.n_path == 13 * 8
-    lo, hi = multicycle.constraint_bounds(nlp, model)
+    lo, hi = multicycle.constraint_bounds(nlp)
     assert (lo[nlp.n_dynamics:] == 0).all() and (hi[nlp.n_dynamics:] == 1).all()
     zlo, zhi = multicycle.variable_bounds(nlp, model, problem, [1.0, 1.0])
     U0lo, U0hi = (nlp.decision.unpack(b)[1] for b in (zlo, zhi))
