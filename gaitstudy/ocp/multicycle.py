@@ -58,6 +58,7 @@ from ..model import layout
 from ..model.gait2d import Gait2D
 from ..model.parameter_vector import ParameterLayout
 from . import objectives
+from .built_cache import BuiltCache
 from .nlp import HIP_X, NOMINAL_CYCLE_S, point_bounds, residual_row_scale, variable_scale
 from .problem import GaitProblem
 from .stochastic import multi_cycle_previous
@@ -325,16 +326,14 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
                            time.perf_counter() - start)
 
 
-_BUILT: dict[str, BuiltMultiCycle] = {}
+_BUILT: BuiltCache[BuiltMultiCycle] = BuiltCache()
 
 
 def built_multicycle(model: Gait2D, problem: GaitProblem, cycles: int, noise_joints, feedback: str
                      ) -> BuiltMultiCycle:
-    """The built NLP of the structure (per process, by digest)."""
+    """The built NLP of the structure (kept per process, gaitstudy.ocp.built_cache)."""
     s = multicycle_structure(model, problem, cycles, noise_joints, feedback)
-    if s.digest not in _BUILT:
-        _BUILT[s.digest] = build(s, model)
-    return _BUILT[s.digest]
+    return _BUILT.get(s.digest, lambda: build(s, model))
 
 
 # ------------------------------------------------------------------------------ one job's numbers

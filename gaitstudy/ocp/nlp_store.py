@@ -31,11 +31,12 @@ import casadi as ca
 from .. import __version__
 from ..model.codegen import cache_directory
 from ..model.gait2d import Gait2D
+from .built_cache import BuiltCache
 from .nlp import BuiltNLP, build
 from .problem import GaitProblem
 from .structure import NLPStructure, structure_of
 
-_BUILT: dict[str, BuiltNLP] = {}  # per process, by structure digest
+_BUILT: BuiltCache[BuiltNLP] = BuiltCache()  # per process, by structure digest
 STORE_VARIABLE = "GAITSTUDY_NLP_STORE"
 
 
@@ -48,11 +49,9 @@ def built_nlp(model: Gait2D, problem: GaitProblem) -> BuiltNLP:
     """The built NLP of the structure of (model, problem): from this process, the disk (when the
     store is enabled), or built."""
     structure = structure_of(model, problem)
-    key = structure.digest
-    if key not in _BUILT:
-        stored = store_enabled() and not structure.solver.compile
-        _BUILT[key] = load_or_build(structure, model) if stored else build(structure, model)
-    return _BUILT[key]
+    stored = store_enabled() and not structure.solver.compile
+    return _BUILT.get(structure.digest,
+                      lambda: load_or_build(structure, model) if stored else build(structure, model))
 
 
 def store_path(structure: NLPStructure) -> Path:

@@ -2,7 +2,9 @@
 
 All three offer ``submit(fn, *args) -> future``, ``wait_one(futures) -> a finished future`` and
 ``close(cancel)``; futures have ``result()``.  Local workers are reused across jobs, so a worker keeps
-its built NLPs (one per problem structure) for every later job of the same structure.
+its built NLPs (one per problem structure, gaitstudy.ocp.built_cache) for every later job of the same
+structure.  loky would restart a worker whose memory grew by 300 MB after its first job, taking the
+kept builds for a leak; local workers turn that check off, and the build cache bounds what they keep.
 
 Signals (gaitstudy.interrupt): local workers handle SIGINT and SIGTERM like the main process (a Ctrl-C
 reaches the whole process group and aborts their solves); ``close(cancel=True)`` kills them and waits
@@ -43,6 +45,15 @@ class SerialBackend:
         return None
 
 
+def _start_worker() -> None:
+    """A local worker's start: handle signals (gaitstudy.interrupt) and keep the worker alive as its
+    built NLPs grow (loky's memory check runs only where psutil imports; this turns it off)."""
+    from joblib.externals.loky import process_executor
+
+    interrupt.install()
+    process_executor._USE_PSUTIL = False
+
+
 class LocalBackend:
     """``workers`` processes from joblib's loky executor (BLAS/OpenMP pinned to one thread each)."""
 
@@ -56,7 +67,7 @@ class LocalBackend:
 
         env = {v: "1" for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
         return get_reusable_executor(max_workers=self.workers, timeout=300, env=env,
-                                     initializer=interrupt.install)
+                                     initializer=_start_worker)
 
     def submit(self, fn, *args):
         with interrupt.deferred():
