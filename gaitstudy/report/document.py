@@ -5,12 +5,13 @@
   report/tables/*.csv|md  definitions, descriptives, table_iv, job_counts, excluded_subjects, anova,
                           posthoc, correlation, pareto, solver_status, solver_statistics, solver_versions,
                           termination (status x condition), replicates (with replicates); gait with
-                          replicates: best_metabolic (Table IX analogue), muscle_use
+                          replicates: best_metabolic (Table IX analogue), muscle_use; noisy_gait over
+                          several numbers of intervals: cycle_convergence (figure 45 analogue)
   report/figures/*.png    gait: joint_angles, joint_moments, grf, muscle_forces, joint_contact_forces,
                           stick_figure, figure18; noisy_gait: foot_clearance, walk_curves,
-                          thigh_excitations (walks.py); other tasks: task_trajectories; pareto_front;
-                          condition_comparison (the tested outcomes); gait with replicates:
-                          best_joint_angles, best_excitations (figure 36 analogue)
+                          thigh_excitations, cycle_convergence (walks.py); other tasks:
+                          task_trajectories; pareto_front; condition_comparison (the tested outcomes);
+                          gait with replicates: best_joint_angles, best_excitations (figure 36 analogue)
   report/motion/*.mot     with motion=True: each analysed job's trajectory for OpenSim (mot.py)
 
 The folder is written under a temporary name and renamed into place, replacing an older report.
@@ -32,7 +33,7 @@ from . import figures, tables
 from . import statistics as st
 from .mot import write_mot
 from .series import load_series, series_figure
-from .walks import WALK_FIGURES, load_walk
+from .walks import WALK_FIGURES, convergence_figure, convergence_table, load_walk, walk_rows
 from .results import (
     ReportError,
     StudyResults,
@@ -55,6 +56,7 @@ FIGURE_TITLES = {
     "task_trajectories": "States and controls over time",
     "foot_clearance": "Heel and toe height over the cycle, mean ± SD over the simulated intervals (figure 44)",
     "walk_curves": "Joint angles and moments, mean ± SD over the simulated intervals (figure 47)",
+    "cycle_convergence": "Objective and lowest swing clearance against the number of simulated intervals (figure 45)",
     "thigh_excitations": "Vasti and hamstrings excitations, mean ± SD over the simulated intervals (figures 48-49)",
     "best_joint_angles": "Joint angles of the best solution of each final condition (figure 36 analogue)",
     "best_excitations": "Muscle excitations of the best solution of each final condition (figure 36 analogue)",
@@ -155,6 +157,18 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
         if gait:
             _best_solutions(doc, results)
 
+    convergence = None  # noisy_gait: (walk rows, convergence table)
+    if results.meta.get("task") == "noisy_gait":
+        rows, notes = walk_rows(results)
+        convergence = (rows, convergence_table(rows))
+        if rows["cycles"].nunique() > 1:
+            doc.add("## Convergence over the number of simulated intervals (figure 45 analogue)", "",
+                    "Per number of intervals N_s and noise amplitude, over the successful replicates (noise "
+                    "samples): the best objective, mean and SD of the objective, and the lowest swing clearance "
+                    "(heel or toe, middle half of each swing) of the best job and over all jobs.", "")
+            doc.table(convergence[1], "cycle_convergence")
+        doc.notes(notes)
+
     doc.add("## Missing / failed jobs", "")
     doc.table(unfinished_jobs(results), "unfinished_jobs")
     doc.notes([f"job {j} left out: damaged result ({problem})" for j, problem in results.damaged.items()]
@@ -229,6 +243,9 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     if task == "noisy_gait":
         for kind, draw in WALK_FIGURES.items():
             made.append((kind, *draw(groups, root / "figures" / f"{kind}.png")))
+        if convergence is not None:
+            made.append(("cycle_convergence",
+                         *convergence_figure(*convergence, root / "figures" / "cycle_convergence.png")))
     elif gait:
         for kind in figures.GAIT_FIGURES:
             made.append((kind, *figures.gait_figure(groups, kind, root / "figures" / f"{kind}.png")))

@@ -8,6 +8,9 @@ Figures (curves per condition: mean over the intervals of all its walks, ± SD o
   ``clearance_figure``  heel and toe height (mm) over the cycle, one line per condition (figure 44)
   ``walk_figure``       hip, knee and ankle angle (deg) and moment (N m) per side (figure 47)
   ``thigh_figure``      vasti and hamstrings excitations of each side (figures 48-49; muscle-driven)
+Convergence over the number of simulated intervals N_s (figure 45), for studies whose jobs walk more
+than one N_s: ``convergence_table`` per (N_s, amplitude) over the successful replicates, and
+``convergence_figure`` (objective and lowest swing clearance against N_s, one line per amplitude).
 """
 
 from __future__ import annotations
@@ -17,10 +20,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from .cycles import LEG_MUSCLES
 from .figures import DPI, _new_figure
-from .results import ReportError
+from .results import ReportError, StudyResults
 
 SIDE_NAMES = ("right", "left")
 JOINT_NAMES = ("hip", "knee", "ankle")
@@ -48,6 +52,76 @@ def load_walk(path: str | Path) -> Walk:
         raise
     except (OSError, ValueError, EOFError) as exc:
         raise ReportError(f"{path}: cannot read the trajectory file ({exc})") from None
+
+
+def walk_header(path: str | Path) -> dict:
+    """The header of a noisy_gait trajectory file (without its arrays)."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return json.loads(str(data["header"]))
+    except (OSError, ValueError, EOFError, KeyError) as exc:
+        raise ReportError(f"{path}: cannot read the header of the trajectory file ({exc})") from None
+
+
+def walk_rows(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
+    """The successful jobs with their N_s (``cycles``) and noise amplitude (``amplitude_nm``), read
+    from each trajectory header, beside objective and swing_clearance_m_min; unreadable files are
+    left out with a note."""
+    ok = results.table[results.table["state"] == "ok"]
+    rows, problems = [], []
+    for r in ok.itertuples():
+        try:
+            header = walk_header(results.trajectory_path(r.job_id))
+        except ReportError as exc:
+            problems.append(str(exc))
+            continue
+        rows.append({"job_id": r.job_id, "cycles": int(header["cycles"]),
+                     "amplitude_nm": float(header["options"]["noise"]["amplitude_nm"]),
+                     "objective": float(r.objective),
+                     "swing_clearance_m_min": float(getattr(r, "swing_clearance_m_min", np.nan))})
+    notes = [f"{len(problems)} trajectory file(s) unreadable, left out: " + "; ".join(problems[:3])] if problems else []
+    columns = ["job_id", "cycles", "amplitude_nm", "objective", "swing_clearance_m_min"]
+    return pd.DataFrame(rows, columns=columns), notes
+
+
+def convergence_table(rows: pd.DataFrame) -> pd.DataFrame:
+    """Per (cycles, amplitude_nm), sorted: successful replicates, the best (lowest) objective, mean and
+    SD of the objective over them, and the lowest swing clearance of the best job and over all (mm)."""
+    out = []
+    for (cycles, amplitude), group in rows.groupby(["cycles", "amplitude_nm"], sort=True):
+        best = group.loc[group["objective"].idxmin()]
+        out.append({"cycles": cycles, "amplitude_nm": amplitude, "successful": len(group),
+                    "best_objective": best["objective"], "mean_objective": group["objective"].mean(),
+                    "sd_objective": group["objective"].std(ddof=1) if len(group) > 1 else np.nan,
+                    "best_min_clearance_mm": 1e3 * best["swing_clearance_m_min"],
+                    "min_clearance_mm": 1e3 * group["swing_clearance_m_min"].min(),
+                    "best_job_id": best["job_id"]})
+    return pd.DataFrame(out, columns=["cycles", "amplitude_nm", "successful", "best_objective", "mean_objective",
+                                      "sd_objective", "best_min_clearance_mm", "min_clearance_mm", "best_job_id"])
+
+
+def convergence_figure(rows: pd.DataFrame, table: pd.DataFrame, path: Path) -> tuple[Path | None, list[str]]:
+    """Objective (left) and lowest swing clearance in mm (right) against N_s, one colour per noise
+    amplitude: every successful replicate a dot, the best replicate joined by a line."""
+    if rows["cycles"].nunique() < 2:
+        return None, ["convergence over the cycles: the jobs walk one number of cycles"]
+    fig = _new_figure((10, 3.6))
+    axes = fig.subplots(1, 2).ravel()
+    for k, (amplitude, best) in enumerate(table.groupby("amplitude_nm", sort=True)):
+        every = rows[rows["amplitude_nm"] == amplitude]
+        color = f"C{k % 10}"
+        for ax, column, best_column, scale in ((axes[0], "objective", "best_objective", 1.0),
+                                               (axes[1], "swing_clearance_m_min", "best_min_clearance_mm", 1e3)):
+            ax.plot(every["cycles"], scale * every[column], ".", color=color, alpha=0.4)
+            ax.plot(best["cycles"], best[best_column], "o-", color=color, label=f"{amplitude:g} N m")
+    axes[0].set_ylabel("objective", fontsize="small")
+    axes[1].set_ylabel("lowest swing clearance (mm)", fontsize="small")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xticks(sorted(rows["cycles"].unique()), [str(c) for c in sorted(rows["cycles"].unique())])
+        ax.set_xlabel("simulated intervals N_s")
+    return _save(fig, axes, path), []
 
 
 def pooled(walks: list[Walk], name: str) -> np.ndarray:

@@ -81,7 +81,10 @@ def test_the_report_draws_the_walk_figures(study):
     assert (figures / "foot_clearance.png").stat().st_size > 0
     assert (figures / "walk_curves.png").stat().st_size > 0
     assert not (figures / "thigh_excitations.png").exists()  # torque-driven: no muscles
-    assert "no muscle-driven walks" in (study / "report" / "report.md").read_text()
+    report = (study / "report" / "report.md").read_text()
+    assert "no muscle-driven walks" in report
+    assert "the jobs walk one number of cycles" in report  # no figure 45 from one N_s
+    assert not (figures / "cycle_convergence.png").exists()
 
 
 @pytest.mark.parametrize("options, field", [
