@@ -56,7 +56,7 @@ FIGURE_TITLES = {
     "task_trajectories": "States and controls over time",
     "foot_clearance": "Heel and toe height over the cycle, mean ± SD over the simulated intervals (figure 44)",
     "walk_curves": "Joint angles and moments, mean ± SD over the simulated intervals (figure 47)",
-    "cycle_convergence": "Objective and lowest swing clearance against the number of simulated intervals (figure 45)",
+    "cycle_convergence": "Objective and swing clearance against the number of simulated intervals (figure 45)",
     "thigh_excitations": "Vasti and hamstrings excitations, mean ± SD over the simulated intervals (figures 48-49)",
     "best_joint_angles": "Joint angles of the best solution of each final condition (figure 36 analogue)",
     "best_excitations": "Muscle excitations of the best solution of each final condition (figure 36 analogue)",
@@ -164,8 +164,9 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
         if rows["cycles"].nunique() > 1:
             doc.add("## Convergence over the number of simulated intervals (figure 45 analogue)", "",
                     "Per number of intervals N_s and noise amplitude, over the successful replicates (noise "
-                    "samples): the best objective, mean and SD of the objective, and the lowest swing clearance "
-                    "(heel or toe, middle half of each swing) of the best job and over all jobs.", "")
+                    "samples): the best objective, mean and SD of the objective; the swing clearance (lowest "
+                    "heel or toe height over the middle half of a swing) of the best job, as the mean over its "
+                    "swings (figure 45, bottom) and its lowest swing; and the lowest swing over all jobs.", "")
             doc.table(convergence[1], "cycle_convergence")
         doc.notes(notes)
 

@@ -10,7 +10,8 @@ Figures (curves per condition: mean over the intervals of all its walks, ± SD o
   ``thigh_figure``      vasti and hamstrings excitations of each side (figures 48-49; muscle-driven)
 Convergence over the number of simulated intervals N_s (figure 45), for studies whose jobs walk more
 than one N_s: ``convergence_table`` per (N_s, amplitude) over the successful replicates, and
-``convergence_figure`` (objective and lowest swing clearance against N_s, one line per amplitude).
+``convergence_figure`` (objective and swing clearance against N_s, one line per amplitude).  As in
+figure 45 the clearance of a walk is the mean over its swings of each swing's lowest point.
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ def load_walk(path: str | Path) -> Walk:
         raise ReportError(f"{path}: cannot read the trajectory file ({exc})") from None
 
 
+CLEARANCES = ("swing_clearance_m_mean", "swing_clearance_m_min")
+
+
 def walk_header(path: str | Path) -> dict:
     """The header of a noisy_gait trajectory file (without its arrays)."""
     path = Path(path)
@@ -66,8 +70,8 @@ def walk_header(path: str | Path) -> dict:
 
 def walk_rows(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
     """The successful jobs with their N_s (``cycles``) and noise amplitude (``amplitude_nm``), read
-    from each trajectory header, beside objective and swing_clearance_m_min; unreadable files are
-    left out with a note."""
+    from each trajectory header, beside objective and swing_clearance_m_mean / _min; unreadable files
+    are left out with a note."""
     ok = results.table[results.table["state"] == "ok"]
     rows, problems = [], []
     for r in ok.itertuples():
@@ -79,31 +83,34 @@ def walk_rows(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
         rows.append({"job_id": r.job_id, "cycles": int(header["cycles"]),
                      "amplitude_nm": float(header["options"]["noise"]["amplitude_nm"]),
                      "objective": float(r.objective),
-                     "swing_clearance_m_min": float(getattr(r, "swing_clearance_m_min", np.nan))})
+                     **{c: float(getattr(r, c, np.nan)) for c in CLEARANCES}})
     notes = [f"{len(problems)} trajectory file(s) unreadable, left out: " + "; ".join(problems[:3])] if problems else []
-    columns = ["job_id", "cycles", "amplitude_nm", "objective", "swing_clearance_m_min"]
-    return pd.DataFrame(rows, columns=columns), notes
+    return pd.DataFrame(rows, columns=["job_id", "cycles", "amplitude_nm", "objective", *CLEARANCES]), notes
 
 
 def convergence_table(rows: pd.DataFrame) -> pd.DataFrame:
     """Per (cycles, amplitude_nm), sorted: successful replicates, the best (lowest) objective, mean and
-    SD of the objective over them, and the lowest swing clearance of the best job and over all (mm)."""
+    SD of the objective over them, the best job's swing clearance (mm; mean over its swings as in
+    figure 45, and its lowest swing), and the lowest swing over all replicates (mm)."""
     out = []
     for (cycles, amplitude), group in rows.groupby(["cycles", "amplitude_nm"], sort=True):
         best = group.loc[group["objective"].idxmin()]
         out.append({"cycles": cycles, "amplitude_nm": amplitude, "successful": len(group),
                     "best_objective": best["objective"], "mean_objective": group["objective"].mean(),
                     "sd_objective": group["objective"].std(ddof=1) if len(group) > 1 else np.nan,
+                    "best_mean_clearance_mm": 1e3 * best["swing_clearance_m_mean"],
                     "best_min_clearance_mm": 1e3 * best["swing_clearance_m_min"],
                     "min_clearance_mm": 1e3 * group["swing_clearance_m_min"].min(),
                     "best_job_id": best["job_id"]})
     return pd.DataFrame(out, columns=["cycles", "amplitude_nm", "successful", "best_objective", "mean_objective",
-                                      "sd_objective", "best_min_clearance_mm", "min_clearance_mm", "best_job_id"])
+                                      "sd_objective", "best_mean_clearance_mm", "best_min_clearance_mm",
+                                      "min_clearance_mm", "best_job_id"])
 
 
 def convergence_figure(rows: pd.DataFrame, table: pd.DataFrame, path: Path) -> tuple[Path | None, list[str]]:
-    """Objective (left) and lowest swing clearance in mm (right) against N_s, one colour per noise
-    amplitude: every successful replicate a dot, the best replicate joined by a line."""
+    """Objective (left) and swing clearance in mm (right: mean over the swings of each swing's lowest
+    point) against N_s, one colour per noise amplitude: every successful replicate a dot, the best
+    replicate joined by a line."""
     if rows["cycles"].nunique() < 2:
         return None, ["convergence over the cycles: the jobs walk one number of cycles"]
     fig = _new_figure((10, 3.6))
@@ -112,11 +119,11 @@ def convergence_figure(rows: pd.DataFrame, table: pd.DataFrame, path: Path) -> t
         every = rows[rows["amplitude_nm"] == amplitude]
         color = f"C{k % 10}"
         for ax, column, best_column, scale in ((axes[0], "objective", "best_objective", 1.0),
-                                               (axes[1], "swing_clearance_m_min", "best_min_clearance_mm", 1e3)):
+                                               (axes[1], "swing_clearance_m_mean", "best_mean_clearance_mm", 1e3)):
             ax.plot(every["cycles"], scale * every[column], ".", color=color, alpha=0.4)
             ax.plot(best["cycles"], best[best_column], "o-", color=color, label=f"{amplitude:g} N m")
     axes[0].set_ylabel("objective", fontsize="small")
-    axes[1].set_ylabel("lowest swing clearance (mm)", fontsize="small")
+    axes[1].set_ylabel("swing clearance (mm), mean of the swings' lowest", fontsize="small")
     for ax in axes:
         ax.set_xscale("log")
         ax.set_xticks(sorted(rows["cycles"].unique()), [str(c) for c in sorted(rows["cycles"].unique())])

@@ -12,6 +12,7 @@ ROWS = pd.DataFrame({
     "amplitude_nm": [10.0, 10.0, 10.0, 10.0, 10.0, 0.0],
     "objective": [1.10, 1.00, 1.06, 1.04, 1.05, 1.03],
     "swing_clearance_m_min": [0.002, 0.001, -0.004, 0.0005, 0.003, 0.0008],
+    "swing_clearance_m_mean": [0.003, 0.0015, 0.001, 0.0009, 0.004, 0.0008],
 })
 
 
@@ -23,6 +24,7 @@ def test_the_table_gives_the_best_replicate_and_the_spread_per_cell():
     assert one["best_objective"] == 1.00
     assert one["mean_objective"] == pytest.approx(np.mean([1.10, 1.00, 1.06]))
     assert one["sd_objective"] == pytest.approx(np.std([1.10, 1.00, 1.06], ddof=1))
+    assert one["best_mean_clearance_mm"] == pytest.approx(1.5)  # figure 45: the best job's mean
     assert one["best_min_clearance_mm"] == pytest.approx(1.0)  # the best job's, not the lowest
     assert one["min_clearance_mm"] == pytest.approx(-4.0)
     five = table.loc[(5, 10.0)]
