@@ -1,5 +1,5 @@
 # noisy_gait_cycles: the convergence analysis of section 6.5 (figure 45). The noisy torque-driven
-# gait of noisy_gait.yaml at 10 N m, over N_s = 1, 2, 5, 10 and 20 half cycles, each from five noise
+# gait of noisy_gait.yaml at 10 N m, over N_s = 1, 2, 5 and 10 half cycles, each from five noise
 # samples (replicates: the seed draws the noise), through the amplitudes 0 -> 1 -> 5 -> 10 N m.
 # The report's replicate table gives the lowest objective per N_s (figure 45, top) and its
 # descriptives the swing clearance of that best solution (bottom).
@@ -19,7 +19,7 @@ options:
 factors:
   - name: cycles
     path: noise.cycles
-    values: [1, 2, 5, 10, 20]
+    values: [1, 2, 5, 10]
   - name: amplitude
     path: noise.amplitude_nm
     values: [0.0, 1.0, 5.0, 10.0]

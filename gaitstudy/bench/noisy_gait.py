@@ -23,7 +23,7 @@ from ..tasks.options import parse
 from ..tasks.options.gait import GaitOptions
 from .gait import EVALUATIONS, split
 
-CYCLES = (1, 2, 5, 10, 20)
+CYCLES = (1, 2, 5, 10)
 AMPLITUDES_NM = (0.0, 1.0, 10.0)
 OPTIONS = {"model": {"actuation": "torques"},
            "problem": {"nodes": 30, "cycle": "half", "weights": {"tracking": 1.0, "effort": 0.001}}}
