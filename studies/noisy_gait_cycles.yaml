@@ -1,8 +1,14 @@
 # noisy_gait_cycles: the convergence analysis of section 6.5 (figure 45). The noisy torque-driven
 # gait of noisy_gait.yaml at 10 N m, over N_s = 1, 2, 5 and 10 half cycles, each from five noise
 # samples (replicates: the seed draws the noise), through the amplitudes 0 -> 1 -> 5 -> 10 N m.
-# The report's replicate table gives the lowest objective per N_s (figure 45, top) and its
-# descriptives the swing clearance of that best solution (bottom).
+# The report's cycle_convergence table and figure give, per N_s and amplitude, the lowest objective
+# over the samples (figure 45, top) and the mean swing clearance of that best solution (bottom).
+# N_s = 20 (the issue's list) is left out: two of its noise-free jobs ran 26 min each (two at once on
+# 2 cores) without finishing, against 1-2 min at N_s = 10.
+# Measured (2026-12-16, 2 cores shared with other runs): 80 of 80 solved, 110 min wall in two sittings
+# with --jobs 2 (sum of job times 2 h 2 min, 87 % of it N_s = 10).  Best objective at 10 N m: 1.003,
+# 1.030, 1.049, 1.041 for N_s = 1, 2, 5, 10 (deterministic 1.028); mean swing clearance of the best:
+# 0.93, 0.62, 0.65, 1.09 mm.  Most 10-cycle steps take 20-124 s; 4 of 15 took 878-1800 s.
 name: noisy_gait_cycles
 description: section 6.5 convergence over the number of half cycles, 5 noise samples at 10 N m
 task: noisy_gait
