@@ -4,9 +4,12 @@ half cycles N_s.
 Torque-driven model, 30 points per half cycle, tracking + 0.001 effort (eq 6.30), uniform noise on
 the six joint moments (seed 0), shared feedback.  The deterministic half cycle is solved once (from
 the shipped reference kinematics); for each N_s it is repeated and solved through the amplitudes
-0 -> 1 -> 10 N m (each from the last).  Columns per N_s: NLP variables, build s, iterations and
-solve s of the three steps together, ms per iteration, evaluation / IPOPT split of the 10 N m
-step (bench.gait.split), the objective and the lowest swing clearance at 10 N m.
+0 -> 1 -> 10 N m (each from the last), once with IPOPT's default barrier start and once with the
+warm-start settings WARM (a small initial barrier parameter and little push into the interior, so a
+step starts at the previous optimum instead of being moved away from it).  Columns per N_s and
+start: NLP variables, build s, iterations and solve s of the three steps together, ms per
+iteration, evaluation / IPOPT split of the 10 N m step (bench.gait.split), the objective and the
+lowest swing clearance at 10 N m.
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ from .gait import EVALUATIONS, split
 
 CYCLES = (1, 2, 5, 10)
 AMPLITUDES_NM = (0.0, 1.0, 10.0)
+WARM = {"mu_init": 1e-4, "bound_push": 1e-8, "bound_frac": 1e-8}
+STARTS = {"IPOPT default": {}, "warm": WARM}
 OPTIONS = {"model": {"actuation": "torques"},
            "problem": {"nodes": 30, "cycle": "half", "weights": {"tracking": 1.0, "effort": 0.001}}}
 
@@ -34,9 +39,10 @@ def rows() -> list[dict]:
     model, problem = Gait2D(opts.parameters()), opts.gait_problem()
     start = solve_gait(model, problem, guess="reference")
     out = []
-    for cycles in CYCLES:
+    for (start_name, settings), cycles in ((s, c) for s in STARTS.items() for c in CYCLES):
+        step = replace(problem, solver=replace(problem.solver, **settings))
         began = time.perf_counter()
-        nlp = multicycle.build(multicycle.multicycle_structure(model, problem, cycles, layout.JOINTS,
+        nlp = multicycle.build(multicycle.multicycle_structure(model, step, cycles, layout.JOINTS,
                                                                "shared"), model)
         build_s = time.perf_counter() - began
         z = multicycle.tile(nlp.structure, start.X, start.U, [start.T], problem.speed_m_per_s)
@@ -44,7 +50,7 @@ def rows() -> list[dict]:
         iterations, solve_s = 0, 0.0
         for amplitude in AMPLITUDES_NM:
             limits = [1000.0, 100.0] if amplitude else [0.0, 0.0]
-            res = multicycle.solve(nlp, model, problem, z, amplitude * xi, limits)
+            res = multicycle.solve(nlp, model, step, z, amplitude * xi, limits)
             iterations, solve_s = iterations + res.iterations, solve_s + res.wall_time_s
             if not res.success:
                 break
@@ -52,7 +58,8 @@ def rows() -> list[dict]:
         X, U0, T, k = nlp.decision.unpack(res.z)
         sols = walk.interval_solutions(replace(start, signals={}), cycles, X, res.signals["controls"], T, res.signals)
         times = split(res.stats, res.wall_time_s)
-        out.append({"problem": "noisy gait", "cycles": cycles, "variables": nlp.decision.size, "build s": build_s,
+        out.append({"problem": f"noisy gait, {start_name} start", "cycles": cycles,
+                    "variables": nlp.decision.size, "build s": build_s,
                     "status": res.status, "iterations": iterations, "solve s": solve_s,
                     "ms per iteration": 1e3 * solve_s / max(iterations, 1),
                     "eval s (10 N m)": sum(times[f"{k} s"] for k in EVALUATIONS), "ipopt s (10 N m)": times["ipopt s"],
