@@ -75,14 +75,17 @@ def walk_rows(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
     ok = results.table[results.table["state"] == "ok"]
     rows, problems = [], []
     for r in ok.itertuples():
+        path = results.trajectory_path(r.job_id)
         try:
-            header = walk_header(results.trajectory_path(r.job_id))
+            header = walk_header(path)
+            cycles, amplitude = int(header["cycles"]), float(header["options"]["noise"]["amplitude_nm"])
         except ReportError as exc:
             problems.append(str(exc))
             continue
-        rows.append({"job_id": r.job_id, "cycles": int(header["cycles"]),
-                     "amplitude_nm": float(header["options"]["noise"]["amplitude_nm"]),
-                     "objective": float(r.objective),
+        except (KeyError, TypeError, ValueError) as exc:
+            problems.append(f"{path}: no cycles or noise amplitude in the header ({exc!r})")
+            continue
+        rows.append({"job_id": r.job_id, "cycles": cycles, "amplitude_nm": amplitude, "objective": float(r.objective),
                      **{c: float(getattr(r, c, np.nan)) for c in CLEARANCES}})
     notes = [f"{len(problems)} trajectory file(s) unreadable, left out: " + "; ".join(problems[:3])] if problems else []
     return pd.DataFrame(rows, columns=["job_id", "cycles", "amplitude_nm", "objective", *CLEARANCES]), notes
