@@ -9,6 +9,10 @@ amplitude) is drawn from options.noise.seed, or from the job's seed when that is
 noise seed a chained amplitude sweep only scales one sample; with the job's seed (replicates) each
 job has its own.
 At amplitude 0 the gains are held at 0 (without noise they are undetermined, as in the pendulum).
+Solver options apply to every solve, except that the warm-start settings (``solver.mu_init``,
+``bound_push``, ``bound_frac``) apply only to the series solve, which always starts at an optimum (the
+repeated deterministic interval or the guess job's walk); the deterministic start chain from
+``options.start`` runs with IPOPT's own barrier start, as the gait task's default does.
 
 Trajectory file (.npz, docs/results-format.md "Noisy gait"): arrays X (n_x, C n), U (total controls,
 n_u, C n), U0 (n_u, n), durations (C, full-cycle durations T_c, s), gains ([Kp, Kd]), noise (n_w, C n,
@@ -23,7 +27,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -34,6 +38,7 @@ from .. import walk
 from ..model import Gait2D
 from ..npz import write_npz
 from ..ocp import multicycle
+from ..ocp.problem import GaitProblem
 from ..ocp.solution import Solution
 from ..ocp.stochastic import sample_noise
 from .base import JobResult, TaskError
@@ -63,6 +68,11 @@ def load_start(path: Path, nlp: multicycle.BuiltMultiCycle, speed: float) -> np.
         raise TaskError(f"task guess '{path}': {err}") from None
 
 
+def cold_start(problem: GaitProblem) -> GaitProblem:
+    """``problem`` without the warm-start settings (mu_init, bound_push, bound_frac: IPOPT's defaults)."""
+    return replace(problem, solver=replace(problem.solver, mu_init=None, bound_push=None, bound_frac=None))
+
+
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
           random_start: bool = False) -> JobResult:
     """Solve the noisy series of ``options`` under the noise of ``seed`` (module docstring)."""
@@ -75,7 +85,8 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     if guess is not None:
         z0, source = load_start(guess, nlp, problem.speed_m_per_s), "trajectory of the guess job"
     else:
-        chain, source = start_chain(model, problem, opts.start.guess, opts.start.speeds, seed, random_start)
+        chain, source = start_chain(model, cold_start(problem), opts.start.guess, opts.start.speeds, seed,
+                                    random_start)
         last = chain[-1]
         attempts.append({"deterministic_interval": [{"speed_m_per_s": c.speed_m_per_s, "status": c.status,
                                                     "iterations": c.iterations, "wall_time_s": c.wall_time_s}

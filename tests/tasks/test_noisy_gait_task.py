@@ -97,3 +97,19 @@ def test_the_report_draws_the_walk_figures(study):
 def test_bad_options_name_the_field(options, field):
     with pytest.raises(OptionsError, match=field.replace(".", r"\.")):
         task_module("noisy_gait").validate(options)
+
+
+def test_warm_start_settings_reach_the_series_solve_only():
+    """With solver.mu_init / bound_push / bound_frac set, the deterministic start chain (here from
+    the reference gait) is solved exactly as without them; the series solve uses them."""
+    options = {"model": {"actuation": "torques"},
+               "problem": {"nodes": 12, "cycle": "half", "weights": {"tracking": 1.0, "effort": 0.001}},
+               "solver": {"tol": 1e-3, "constraint_tol": 1e-3},
+               "start": {"guess": "reference", "speeds": []}, "noise": {"cycles": 2, "amplitude_nm": 0.0}}
+    warm = {**options, "solver": {**options["solver"], "mu_init": 1e-4, "bound_push": 1e-8, "bound_frac": 1e-8}}
+    task = task_module("noisy_gait")
+    cold, hot = task.solve(options, 0, None), task.solve(warm, 0, None)
+    assert cold.success and hot.success
+    chain = [a["deterministic_interval"] for a in (cold.attempts[0], hot.attempts[0])]
+    assert [c["iterations"] for c in chain[0]] == [c["iterations"] for c in chain[1]]
+    assert hot.solver["ipopt_options"]["ipopt.mu_init"] == 1e-4
