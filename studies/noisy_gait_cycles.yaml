@@ -1,18 +1,21 @@
 # noisy_gait_cycles: the convergence analysis of section 6.5 (figure 45). The noisy torque-driven
-# gait of noisy_gait.yaml at 10 N m, over N_s = 1, 2, 5 and 10 half cycles, each from five noise
+# gait of noisy_gait.yaml at 10 N m, over N_s = 1, 2, 5, 10 and 20 half cycles, each from five noise
 # samples (replicates: the seed draws the noise), through the amplitudes 0 -> 1 -> 5 -> 10 N m.
 # The report's cycle_convergence table and figure give, per N_s and amplitude, the lowest objective
 # over the samples (figure 45, top) and the mean swing clearance of that best solution (bottom).
-# N_s = 20 (the issue's list) is left out: two of its noise-free jobs ran 26 min each (two at once on
-# 2 cores) without finishing, against 1-2 min at N_s = 10.
-# Measured (2026-12-16, 2 cores shared with other runs): 80 of 80 solved, 110 min wall in two sittings
-# with --jobs 2 (sum of job times 2 h 2 min, 87 % of it N_s = 10).  Best objective at 10 N m: 1.003,
-# 1.030, 1.049, 1.041 for N_s = 1, 2, 5, 10 (deterministic 1.028); mean swing clearance of the best:
-# 0.93, 0.62, 0.65, 1.09 mm.  Most 10-cycle steps take 20-124 s; 4 of 15 took 878-1800 s.  Re-solved
-# from the same guesses with warm-start settings (solver: {mu_init: 1.0e-4, bound_push: 1.0e-8,
-# bound_frac: 1.0e-8}, for the noisy levels only) every 10-cycle step took at most 20 s, and the best
-# objective of every N_s at 10 N m was the same; 20 of the 60 steps ended at other local optima
-# (-1.0 % to +1.1 %).  This file keeps IPOPT's defaults, the settings of the run above.
+# N_s = 20 solves its series with warm-start settings (its level's solver options; the noisy_gait
+# task keeps IPOPT's barrier start for the deterministic start chain): with IPOPT's defaults two of
+# its noise-free jobs ran 26 min each without finishing.  N_s = 1-10 keep IPOPT's defaults, the
+# settings they were run with; re-solved warm from the same guesses, every 10-cycle step took at
+# most 20 s and the best objective of every N_s at 10 N m was the same (20 of the 60 noisy steps
+# ended at other local optima, -1.0 % to +1.1 %).
+# Measured (2026-12-16, 2 cores shared with other runs, --jobs 2): N_s = 1-10, 80 of 80 solved in
+# 110 min wall in two sittings (job times 2 h 2 min, 87 % of it N_s = 10; most 10-cycle steps
+# 20-124 s, 4 of 15 took 878-1800 s); N_s = 20, 17 of 20 solved in 18 min 46 s
+# (one 1 N m step ended Restoration_Failed after 233 iterations, 875 s, and its chain was skipped;
+# the other noisy steps took 14-58 s).
+# Best objective at 10 N m: 1.003, 1.030, 1.049, 1.041, 1.052 (4 samples) for N_s = 1, 2, 5, 10, 20
+# (deterministic 1.028); mean swing clearance of the best: 0.93, 0.62, 0.65, 1.09, 1.24 mm.
 name: noisy_gait_cycles
 description: section 6.5 convergence over the number of half cycles, 5 noise samples at 10 N m
 task: noisy_gait
@@ -28,8 +31,15 @@ options:
   noise: {distribution: uniform, feedback: shared}
 factors:
   - name: cycles
-    path: noise.cycles
-    values: [1, 2, 5, 10]
+    levels:
+      - {name: "1", options: {noise: {cycles: 1}}}
+      - {name: "2", options: {noise: {cycles: 2}}}
+      - {name: "5", options: {noise: {cycles: 5}}}
+      - {name: "10", options: {noise: {cycles: 10}}}
+      - name: "20"
+        options:
+          noise: {cycles: 20}
+          solver: {mu_init: 1.0e-4, bound_push: 1.0e-8, bound_frac: 1.0e-8}
   - name: amplitude
     path: noise.amplitude_nm
     values: [0.0, 1.0, 5.0, 10.0]
