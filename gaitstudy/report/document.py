@@ -146,7 +146,8 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     doc.add("### Termination per condition (Table VIII analogue)", "",
             "Jobs per solver status message and condition (missing jobs not counted).", "")
     doc.table(tables.termination_table(results), "termination")
-    gait = results.meta.get("task", "gait") == "gait"
+    task = results.meta.get("task", "gait")
+    gait = task == "gait"
     if results.replicated:
         doc.add("## Replicates", "",
                 "Replicates differ only in their seed and are not subjects. Per cell (subject x condition): "
@@ -157,17 +158,16 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
         if gait:
             _best_solutions(doc, results)
 
-    convergence = None  # noisy_gait: (walk rows, convergence table)
-    if results.meta.get("task") == "noisy_gait":
-        rows, notes = walk_rows(results)
-        convergence = (rows, convergence_table(rows))
-        if rows["cycles"].nunique() > 1:
+    if task == "noisy_gait":
+        walk_table, notes = walk_rows(results)
+        convergence = convergence_table(walk_table)
+        if walk_table["cycles"].nunique() > 1:
             doc.add("## Convergence over the number of simulated intervals (figure 45 analogue)", "",
                     "Per number of intervals N_s and noise amplitude, over the successful replicates (noise "
                     "samples): the best objective, mean and SD of the objective; the swing clearance (lowest "
                     "heel or toe height over the middle half of a swing) of the best job, as the mean over its "
                     "swings (figure 45, bottom) and its lowest swing; and the lowest swing over all jobs.", "")
-            doc.table(convergence[1], "cycle_convergence")
+            doc.table(convergence, "cycle_convergence")
         doc.notes(notes)
 
     doc.add("## Missing / failed jobs", "")
@@ -237,16 +237,14 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
 
     doc.add("## Figures", "")
     made = []
-    task = results.meta.get("task", "gait")
     loader = {"gait": load_trajectory, "noisy_gait": load_walk}.get(task, load_series)
     groups, notes = analysed_trajectories(results, analysis, loader)
     doc.notes(notes)
     if task == "noisy_gait":
         for kind, draw in WALK_FIGURES.items():
             made.append((kind, *draw(groups, root / "figures" / f"{kind}.png")))
-        if convergence is not None:
-            made.append(("cycle_convergence",
-                         *convergence_figure(*convergence, root / "figures" / "cycle_convergence.png")))
+        made.append(("cycle_convergence",
+                     *convergence_figure(walk_table, convergence, root / "figures" / "cycle_convergence.png")))
     elif gait:
         for kind in figures.GAIT_FIGURES:
             made.append((kind, *figures.gait_figure(groups, kind, root / "figures" / f"{kind}.png")))

@@ -127,9 +127,10 @@ def convergence_figure(rows: pd.DataFrame, table: pd.DataFrame, path: Path) -> t
             ax.plot(best["cycles"], best[best_column], "o-", color=color, label=f"{amplitude:g} N m")
     axes[0].set_ylabel("objective", fontsize="small")
     axes[1].set_ylabel("swing clearance (mm), mean of the swings' lowest", fontsize="small")
+    ticks = sorted(rows["cycles"].unique())
     for ax in axes:
         ax.set_xscale("log")
-        ax.set_xticks(sorted(rows["cycles"].unique()), [str(c) for c in sorted(rows["cycles"].unique())])
+        ax.set_xticks(ticks, [str(c) for c in ticks])
         ax.set_xlabel("simulated intervals N_s")
     return _save(fig, axes, path), []
 
