@@ -58,6 +58,11 @@ class SolverSettings:
     mu_init: Optional[float] = None
     bound_push: Optional[float] = None
     bound_frac: Optional[float] = None
+    # The barrier update: None is IPOPT's default "monotone" (Fiacco-McCormick: mu is lowered only once
+    # its barrier problem is solved); "adaptive" chooses mu every iteration.  Measured on chapter V's
+    # unregularised steps (studies/random_starts.yaml): a warm monotone start at mu_init 1e-4 stalls there
+    # at mu 1e-4 with the dual infeasibility near 1 (Umberger, W_reg 0, epsilon 0.003: 0 of 7 chains).
+    mu_strategy: Optional[str] = None
     compile: bool = False       # generate C for the NLP functions and cache the library (slow to build)
 
     def for_start(self, guess, muscle_driven: bool) -> "SolverSettings":
@@ -82,7 +87,7 @@ class SolverSettings:
             "ipopt.sb": "yes",
             "print_time": False,
         }
-        for name in ("mu_init", "bound_push", "bound_frac"):
+        for name in ("mu_init", "bound_push", "bound_frac", "mu_strategy"):
             if getattr(self, name) is not None:
                 options[f"ipopt.{name}"] = getattr(self, name)
         return options

@@ -1,4 +1,4 @@
-"""solver.mu_init, bound_push, bound_frac (warm starts): passed to IPOPT only when set, part of the
+"""solver.mu_init, bound_push, bound_frac (warm starts) and mu_strategy: passed to IPOPT only when set, part of the
 NLP structure, checked in the study options."""
 
 import pytest
@@ -28,3 +28,16 @@ def test_mu_init_is_a_solver_option_of_the_study_and_changes_the_structure():
         prepare({"solver": {"mu_init": 0}}, None)
     with pytest.raises(TaskError, match="bound_frac"):
         prepare({"solver": {"bound_frac": 0.7}}, None)
+
+
+def test_mu_strategy_reaches_ipopt_only_when_set_and_changes_the_structure():
+    assert "ipopt.mu_strategy" not in SolverSettings().ipopt_options()
+    assert SolverSettings(mu_strategy="adaptive").ipopt_options()["ipopt.mu_strategy"] == "adaptive"
+    job = prepare({"solver": {"mu_strategy": "adaptive"}}, None)
+    assert job.problem.solver.mu_strategy == "adaptive"
+    model = Gait2D(default_parameters())
+    plain = structure_of(model, GaitProblem(nodes=6))
+    adaptive = structure_of(model, GaitProblem(nodes=6, solver=SolverSettings(mu_strategy="adaptive")))
+    assert plain.digest != adaptive.digest
+    with pytest.raises(TaskError, match="mu_strategy"):
+        prepare({"solver": {"mu_strategy": "probing"}}, None)

@@ -205,6 +205,8 @@ class SolverOptions(_Part):
                                          description="IPOPT bound_push, in (0, 1); null: IPOPT's default 0.01")
     bound_frac: Optional[Number] = Field(_SOLVER.bound_frac, gt=0, le=0.5,
                                          description="IPOPT bound_frac, in (0, 0.5]; null: IPOPT's default 0.01")
+    mu_strategy: Optional[Literal["monotone", "adaptive"]] = Field(
+        _SOLVER.mu_strategy, description="IPOPT mu_strategy, monotone | adaptive; null: IPOPT's default monotone")
     compile: Flag = Field(_SOLVER.compile, description="compile the NLP functions to C (cached)")
 
 
