@@ -144,7 +144,8 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     doc.table(stats, "solver_statistics")
     doc.table(versions, "solver_versions")
     doc.add("### Termination per condition (Table VIII analogue)", "",
-            "Jobs per solver status message and condition (missing jobs not counted).", "")
+            "Jobs per solver status message and condition (missing jobs not counted); "
+            "'(retry k)' marks a status from the study's k-th retry after a failed first solve.", "")
     doc.table(tables.termination_table(results), "termination")
     task = results.meta.get("task", "gait")
     gait = task == "gait"

@@ -386,16 +386,29 @@ def replicate_table(results: StudyResults, screened: bool = False) -> pd.DataFra
 def termination_table(results: StudyResults) -> pd.DataFrame:
     """Table VIII analogue: jobs per solver status message (rows, sorted) and condition (columns, in
     report order), with a total; missing jobs are not counted, and skips ('skipped: guess job <id>
-    failed') count as one status."""
+    failed') count as one status.  The status of a job whose reported attempt is one of the study's
+    ``retry`` changes carries that attempt's label, e.g. 'Solve_Succeeded (retry 1)'."""
     done = results.table[results.table["state"] != "missing"]
     conditions = done["condition"].fillna("(unknown: no spec)")
     status = done["status"].astype(str).str.replace(r"^skipped: guess job \w+ failed$",
                                                     "skipped: guess job failed", regex=True)
+    status = status + [_retry_suffix(results.summaries.get(job)) for job in done["job_id"]]
     counts = pd.crosstab(status, conditions)
     shown = [c for c in results.conditions() if c in counts.columns]
     counts = counts.reindex(columns=shown + [c for c in counts.columns if c not in shown])
     counts["total"] = counts.sum(axis=1)
     return counts.rename_axis(index="status", columns=None).reset_index()
+
+
+def _retry_suffix(summary: dict | None) -> str:
+    """' (retry k)' when the summary reports its k-th retry attempt (summary.json 'attempts',
+    'chosen_attempt'), else ''."""
+    attempts = (summary or {}).get("attempts") or []
+    chosen = (summary or {}).get("chosen_attempt")
+    if not isinstance(chosen, int) or not 0 <= chosen < len(attempts) or not isinstance(attempts[chosen], dict):
+        return ""
+    label = str(attempts[chosen].get("label", ""))
+    return f" ({label})" if label.startswith("retry") else ""
 
 
 def final_conditions(results: StudyResults) -> list[str]:

@@ -245,6 +245,10 @@ def make_pareto_study(root: Path, able: bool = False) -> Study:
                        "wall_time_s": 5.0, "objective": terms["tracking"] + weights["effort"] * terms["effort"],
                        "terms": terms, "weights": weights, "outcomes": {"duration_s": 1.1 + 0.01 * tracking},
                        "attempts": [], "solver": {"name": "ipopt"}, "versions": {"casadi": "3.8.2"}}
+            if retried and (s, level, r) in retried:
+                summary["attempts"] = [{"label": "start", "status": retried[(s, level, r)], "success": False},
+                                       {"label": "retry 1", "status": status, "success": success}]
+                summary["chosen_attempt"] = 1
             job = path / "jobs" / job_id
             job.mkdir()
             (job / "spec.json").write_text(json.dumps(spec))
@@ -272,7 +276,8 @@ def make_pareto_study(root: Path, able: bool = False) -> Study:
 
 
 def make_replicated_study(root: Path, results: dict, *, name: str = "random_starts", guesses: dict | None = None,
-                          extra_outcomes=None, controls=None, cycle: str = "full") -> Study:
+                          extra_outcomes=None, controls=None, cycle: str = "full",
+                          retried: dict | None = None) -> Study:
     """A study with factor ``cost`` and replicates: ``results`` maps (subject, cost level,
     replicate 1..K) to (status, objective); 'Solve_Succeeded' and 'Solved_To_Acceptable_Level' succeed,
     None as status is a missing job.  Outcomes depend on subject, level and replicate; no reference.
@@ -280,7 +285,9 @@ def make_replicated_study(root: Path, results: dict, *, name: str = "random_star
     Optional: ``guesses`` maps a level to the level it warm-starts from (spec ``guess``: the job of the
     same subject and replicate, which must come earlier in ``results``); ``extra_outcomes(s, level, r)``
     returns more outcomes of a successful job (also columns of summary.csv); ``controls(s, level, r)``
-    returns the (16, N) excitations written as U and signal_controls; ``cycle`` of the trajectories."""
+    returns the (16, N) excitations written as U and signal_controls; ``cycle`` of the trajectories;
+    ``retried`` maps a job's key to the status of a first attempt that failed, so the job's status is
+    that of its attempt 'retry 1' (summary.json 'attempts', 'chosen_attempt')."""
     path = root / name
     (path / "jobs").mkdir(parents=True)
     levels = list(dict.fromkeys(level for _, level, _ in results))
@@ -305,6 +312,10 @@ def make_replicated_study(root: Path, results: dict, *, name: str = "random_star
                        "wall_time_s": 1.0 * r, "objective": objective, "terms": {"effort": objective},
                        "weights": {"effort": 1.0}, "outcomes": outcomes if success else {},
                        "attempts": [], "solver": {"name": "ipopt"}, "versions": {"casadi": "3.8.2"}}
+            if retried and (s, level, r) in retried:
+                summary["attempts"] = [{"label": "start", "status": retried[(s, level, r)], "success": False},
+                                       {"label": "retry 1", "status": status, "success": success}]
+                summary["chosen_attempt"] = 1
             job = path / "jobs" / job_id
             job.mkdir()
             (job / "spec.json").write_text(json.dumps(spec))

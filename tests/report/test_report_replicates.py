@@ -45,6 +45,15 @@ def test_termination_table_counts_status_per_condition(replicated):
     assert table["total"].sum() == 15  # the missing job is not counted
 
 
+def test_termination_table_names_the_retry_a_status_comes_from(tmp_path):
+    results = {(0, "umberger", 1): (OK, 3.0), (0, "umberger", 2): (OK, 3.1), (0, "umberger", 3): (MAXITER, 9.0),
+               (0, "umberger", 4): (OK, 3.2)}
+    retried = {(0, "umberger", 2): MAXITER, (0, "umberger", 3): MAXITER}
+    table = tables.termination_table(load_study(make_replicated_study(tmp_path, results, retried=retried).path))
+    counts = dict(zip(table["status"], table["umberger"]))
+    assert counts == {OK: 2, f"{OK} (retry 1)": 1, f"{MAXITER} (retry 1)": 1}
+
+
 def test_termination_table_of_a_study_without_replicates(study):
     table = tables.termination_table(load_study(study.path)).set_index("status")
     assert list(table.columns) == ["TTA/REF", "TTA/FLE1", "TTA/EXT1", "total"]
