@@ -47,6 +47,16 @@
 # the report leaves such solutions out of the Table IX analogue (ce_power_net_w_per_kg < 0), as the
 # dissertation rejected its lowest solutions for the same reason.
 #
+# The retry (2026-12-16).  Umberger's S5 from the seven stored S4 solutions of that run, re-solved
+# alone: with the warm monotone start 0 of 7 converged (3000 iterations, mu stuck at 1e-4, dual
+# infeasibility near 1); with mu_strategy adaptive 7 of 7 (263-2515 iterations).  But adaptive for
+# every S5/S6 left 2 of 9 Houdijk/Bhargava S5 steps at the limit that the monotone start solves, so it
+# is a retry: a failed step is solved once more from the same start with mu_strategy adaptive.  Run
+# with `replicates: 10` (--jobs 2, 1 h 9 min wall, job times 8070 s; the seeds differ from the run
+# above because the retry is part of the spec): 282 solved, 12 failed, 6 skipped; 21 steps retried, 9
+# of them then solved.  Chains completed through S6: effort 10, Lichtwark 10, Bhargava 8, Houdijk 7,
+# Umberger 3 (S5 6/10, S6 3 of the 6); 4 of 50 S1 random starts needed the retry.
+#
 # `gaitstudy report` writes the Table VIII analogue (status x condition), the replicates table
 # (successes, best objective, how many within 1 % of it), the Table IX analogue (the best S6 solution of
 # each objective rated by every original model, W/kg) and the figure 36 analogues (joint angles with
@@ -98,3 +108,5 @@ factors:
         guess: S5
 replicates: 25
 on_guess_failure: skip
+# A failed step is solved once more with IPOPT's adaptive barrier update (see the header).
+retry: [{solver: {mu_strategy: adaptive}}]
