@@ -245,10 +245,6 @@ def make_pareto_study(root: Path, able: bool = False) -> Study:
                        "wall_time_s": 5.0, "objective": terms["tracking"] + weights["effort"] * terms["effort"],
                        "terms": terms, "weights": weights, "outcomes": {"duration_s": 1.1 + 0.01 * tracking},
                        "attempts": [], "solver": {"name": "ipopt"}, "versions": {"casadi": "3.8.2"}}
-            if retried and (s, level, r) in retried:
-                summary["attempts"] = [{"label": "start", "status": retried[(s, level, r)], "success": False},
-                                       {"label": "retry 1", "status": status, "success": success}]
-                summary["chosen_attempt"] = 1
             job = path / "jobs" / job_id
             job.mkdir()
             (job / "spec.json").write_text(json.dumps(spec))
