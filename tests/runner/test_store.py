@@ -1,6 +1,8 @@
 """The result store: a job folder is complete or absent, trusted only when its checksums and spec
 match; leftovers of a killed run are removed."""
 
+import pytest
+
 from gaitstudy.checksums import CHECKSUMS, manifest
 from gaitstudy.runner.store import PARTIAL_PREFIX, ResultStore, write_atomic
 
@@ -60,3 +62,17 @@ def test_write_atomic_leaves_no_temporary_files(tmp_path):
     write_atomic(target, b"x\n3\n")
     assert target.read_text() == "x\n3\n"
     assert [p.name for p in target.parent.iterdir()] == ["summary.csv"]
+
+
+def test_an_interrupted_write_leaves_the_old_file_and_no_temporary_file(tmp_path, monkeypatch):
+    """Ctrl-C / SIGTERM (KeyboardInterrupt from the handler) arriving inside write_atomic."""
+    target = tmp_path / "study.json"
+    write_atomic(target, "old\n")
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+    monkeypatch.setattr("gaitstudy.runner.store.os.fsync", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        write_atomic(target, "new\n")
+    assert target.read_text() == "old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["study.json"]
