@@ -403,8 +403,8 @@ def termination_table(results: StudyResults) -> pd.DataFrame:
 def _retry_suffix(summary: dict | None) -> str:
     """' (retry k)' when the summary reports its k-th retry attempt (summary.json 'attempts',
     'chosen_attempt'), else ''."""
-    attempts = (summary or {}).get("attempts") or []
-    chosen = (summary or {}).get("chosen_attempt")
+    summary = summary or {}
+    attempts, chosen = summary.get("attempts") or [], summary.get("chosen_attempt")
     if not isinstance(chosen, int) or not 0 <= chosen < len(attempts) or not isinstance(attempts[chosen], dict):
         return ""
     label = str(attempts[chosen].get("label", ""))
