@@ -48,6 +48,11 @@ class SolverSettings:
     constraint_tol: float = 1e-4
     max_iter: int = 3000
     mumps_pivot_order: int = 5  # METIS
+    # MUMPS's permuting scaling before the ordering (IPOPT mumps_permuting_scaling; IPOPT's default 7,
+    # automatic).  Off (0) the factor of the gait KKT matrix is half as large and a factorisation 5-20
+    # times faster, on the same iterates (measured: 60 points from Winter's data, 218 -> 10.7 ms per
+    # factorisation; 30 points, half cycle, from a random gait, 41.6 -> 8.8 ms).
+    mumps_permuting_scaling: int = 0
     # A constant constraint regularisation: IPOPT otherwise spends most factorisations on inertia
     # corrections (standing -> 0.5 m/s: 1247 -> 488 iterations, 53 -> 21 s).
     perturb_always_cd: bool = True
@@ -82,6 +87,7 @@ class SolverSettings:
             "ipopt.max_iter": self.max_iter,
             "ipopt.hessian_approximation": self.hessian,
             "ipopt.mumps_pivot_order": self.mumps_pivot_order,
+            "ipopt.mumps_permuting_scaling": self.mumps_permuting_scaling,
             "ipopt.perturb_always_cd": "yes" if self.perturb_always_cd else "no",
             "ipopt.print_level": self.print_level,
             "ipopt.sb": "yes",

@@ -4,4 +4,5 @@ tol: 1.0e-4
 constraint_tol: 1.0e-4
 max_iter: 3000
 mumps_pivot_order: 5
+mumps_permuting_scaling: 0
 perturb_always_cd: true

@@ -198,6 +198,8 @@ class SolverOptions(_Part):
     max_iter: Iterations = Field(_SOLVER.max_iter, description="IPOPT iteration limit, 1..100000")
     mumps_pivot_order: Integer = Field(_SOLVER.mumps_pivot_order, ge=0, le=7,
                                        description="MUMPS ordering 0..7 (5: METIS, 7: automatic)")
+    mumps_permuting_scaling: Integer = Field(_SOLVER.mumps_permuting_scaling, ge=0, le=7,
+                                             description="MUMPS permuting scaling 0..7 (0: off, 7: automatic)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
     print_level: Integer = Field(_SOLVER.print_level, ge=0, le=12, description="IPOPT output 0..12")
     mu_init: Optional[Positive] = Field(_SOLVER.mu_init, description="IPOPT mu_init, > 0; null: IPOPT's default 0.1")
