@@ -57,6 +57,17 @@
 # of them then solved.  Chains completed through S6: effort 10, Lichtwark 10, Bhargava 8, Houdijk 7,
 # Umberger 3 (S5 6/10, S6 3 of the 6); 4 of 50 S1 random starts needed the retry.
 #
+# The permuting scaling (2026-12-16).  With MUMPS's permuting scaling off (solver
+# mumps_permuting_scaling 0, since then in the solver presets) a factorisation takes 8.8 instead of
+# 41.6 ms at a random start (same iterates); near an optimum (S5) both take 8-9 ms.  Run with
+# `replicates: 10` as above (the seeds differ again: the preset changed): 54 min wall, job times 6383 s
+# (S1 1226 s, was 2434; S5 1293, S6 2300); 293 solved, 6 failed, 1 skipped; 13 steps retried, 7 of
+# them then solved.  Chains completed through S6: effort 10, Lichtwark 10, Houdijk 10, Bhargava 9,
+# Umberger 5 (S5 9/10, S6 5 of the 9).  An epsilon ladder without regularisation is the next lever:
+# in three chains whose S5 failed from their stored S4 solutions, Umberger without regularisation
+# solved at epsilon 0.01 (175-482 iterations), then at 0.003 in two (1588, 2510) and in the third
+# through 0.005 (932 + 1576); the step on to 0.001 still failed (2 of 2, 3000 iterations).
+#
 # `gaitstudy report` writes the Table VIII analogue (status x condition), the replicates table
 # (successes, best objective, how many within 1 % of it), the Table IX analogue (the best S6 solution of
 # each objective rated by every original model, W/kg) and the figure 36 analogues (joint angles with

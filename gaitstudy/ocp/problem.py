@@ -34,10 +34,11 @@ class SolverSettings:
     exact otherwise (standing, random, Winter's data and the speed continuation that follows them;
     the torque-driven model).  Measured (``gaitstudy bench gait``, ``make regress``, tests/ocp):
     L-BFGS fails from standing (3000 iterations at 0.5 m/s), ends random starts in poor minima, and
-    from Winter's data reaches 0.40027 in 8 s at 60 points (exact 0.40635 in 52 s) but a poor
-    minimum at 20 points (tracking 6.5 against 0.3); the torque-driven regression gait fails with it
-    (1500 iterations).  From a solution it is as fast or faster on tracking, asymmetry and small
-    metabolic weights and reaches lower optima (TTA1 warm 0.73224 against 0.73797; 0.2-2.4 % lower
+    from Winter's data reaches 0.40027 in 8 s at 60 points (exact 0.40635 in 52 s; 25-32 s since
+    the permuting scaling is off, ``mumps_permuting_scaling``) but a poor minimum at 20 points
+    (tracking 6.5 against 0.3); the torque-driven regression gait fails with it (1500 iterations).
+    From a solution it is as fast or faster on tracking, asymmetry and small metabolic weights and
+    reaches lower optima (TTA1 warm 0.73224 against 0.73797; 0.2-2.4 % lower
     in the five muscle-driven regression jobs), but it re-solves from an optimum in 317 iterations
     where exact needs under 100, and it fails the first step of a tracking + metabolic (weight 1)
     epsilon continuation.  So exact stays the default and auto is a study's choice.
