@@ -38,10 +38,10 @@ class SolverSettings:
     the permuting scaling is off, ``mumps_permuting_scaling``) but a poor minimum at 20 points
     (tracking 6.5 against 0.3); the torque-driven regression gait fails with it (1500 iterations).
     From a solution it is as fast or faster on tracking, asymmetry and small metabolic weights and
-    reaches lower optima (TTA1 warm 0.73224 against 0.73797; 0.2-2.4 % lower
-    in the five muscle-driven regression jobs), but it re-solves from an optimum in 317 iterations
-    where exact needs under 100, and it fails the first step of a tracking + metabolic (weight 1)
-    epsilon continuation.  So exact stays the default and auto is a study's choice.
+    reaches lower optima (TTA1 warm 0.73224 against 0.73797; 0.2-2.4 % lower in the five
+    muscle-driven regression jobs), but it re-solves from an optimum in 317 iterations where exact
+    needs under 100, and it fails the first step of a tracking + metabolic (weight 1) epsilon
+    continuation.  So exact stays the default and auto is a study's choice.
     """
 
     hessian: str = "exact"
