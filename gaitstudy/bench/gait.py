@@ -6,6 +6,8 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
   from Winter              Winter's data as the guess
   from reference           the shipped reference solution (``start: {guess: reference}``)
   TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter' solution
+  ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-4,
+                           bound_push = bound_frac = 1e-8 instead of 0.1, 0.01, 0.01)
 for ``hessian`` = exact, limited-memory and auto (the default, SolverSettings: exact from standing
 and Winter's data, limited-memory from the reference and from the able solution).  Each row:
 status, iterations, solve s, setup s (NLP build or load from disk, first use of the structure),
@@ -25,7 +27,7 @@ import numpy as np
 
 from ..model import Gait2D, ProsthesisParameters, default_parameters
 from ..ocp.nlp_store import built_nlp
-from ..ocp.problem import GaitProblem
+from ..ocp.problem import WARM_START, GaitProblem
 from ..ocp.solve import solve_gait
 from ..ocp.standing import solve_standing
 from ..outcomes import within_sd
@@ -83,6 +85,12 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
     rows.append(_row("able from reference", warm, solve_gait(able, p_warm, guess="reference"), setup))
     setup = _setup(tta, p_warm)
     rows.append(_row("TTA1 warm from 'able from Winter'", warm, solve_gait(tta, p_warm, guess=winter), setup))
+    p_near = replace(p_warm, solver=replace(p_warm.solver, **WARM_START))
+    setup = _setup(able, p_near)
+    rows.append(_row("able from reference, warm-start settings", warm,
+                     solve_gait(able, p_near, guess="reference"), setup))
+    setup = _setup(tta, p_near)
+    rows.append(_row("TTA1 warm, warm-start settings", warm, solve_gait(tta, p_near, guess=winter), setup))
     return rows
 
 

@@ -5,11 +5,11 @@ Torque-driven model, 30 points per half cycle, tracking + 0.001 effort (eq 6.30)
 the six joint moments (seed 0), shared feedback.  The deterministic half cycle is solved once (from
 the shipped reference kinematics); for each N_s it is repeated and solved through the amplitudes
 0 -> 1 -> 10 N m (each from the last), once with IPOPT's default barrier start and once with the
-warm-start settings WARM (a small initial barrier parameter and little push into the interior, so a
-step starts at the previous optimum instead of being moved away from it).  Columns per N_s and
-start: NLP variables, build s, iterations and solve s of the three steps together, ms per
-iteration, evaluation / IPOPT split of the 10 N m step (bench.gait.split), the objective and the
-lowest swing clearance at 10 N m.
+warm-start settings ocp.problem.WARM_START (a small initial barrier parameter and little push into
+the interior, so a step starts at the previous optimum instead of being moved away from it).
+Columns per N_s and start: NLP variables, build s, iterations and solve s of the three steps
+together, ms per iteration, evaluation / IPOPT split of the 10 N m step (bench.gait.split), the
+objective and the lowest swing clearance at 10 N m.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from dataclasses import replace
 from .. import walk
 from ..model import Gait2D, layout
 from ..ocp import multicycle
+from ..ocp.problem import WARM_START
 from ..ocp.solve import solve_gait
 from ..ocp.stochastic import sample_noise
 from ..tasks.options import parse
@@ -28,8 +29,7 @@ from .gait import EVALUATIONS, split
 
 CYCLES = (1, 2, 5, 10)
 AMPLITUDES_NM = (0.0, 1.0, 10.0)
-WARM = {"mu_init": 1e-4, "bound_push": 1e-8, "bound_frac": 1e-8}
-STARTS = {"IPOPT default": {}, "warm": WARM}
+STARTS = {"IPOPT default": {}, "warm": WARM_START}
 OPTIONS = {"model": {"actuation": "torques"},
            "problem": {"nodes": 30, "cycle": "half", "weights": {"tracking": 1.0, "effort": 0.001}}}
 

@@ -21,6 +21,12 @@ COLD_STARTS = ("standing", "random", "random_gait", "winter")  # guesses that so
 DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's speed (ocp.continuation)
 
 
+# IPOPT settings for a solve that starts at a nearby solution: a small initial barrier parameter and
+# almost no push into the interior of the bounds, so the first iterate stays at that solution
+# (``solver:`` options of a study; ``SolverSettings(**WARM_START)``).
+WARM_START = {"mu_init": 1e-4, "bound_push": 1e-8, "bound_frac": 1e-8}
+
+
 class ProblemError(ValueError):
     """An invalid problem definition; the message names the field."""
 
@@ -57,6 +63,12 @@ class SolverSettings:
     # A constant constraint regularisation: IPOPT otherwise spends most factorisations on inertia
     # corrections (standing -> 0.5 m/s: 1247 -> 488 iterations, 53 -> 21 s).
     perturb_always_cd: bool = True
+    # IPOPT's second-order corrections per rejected trial step (IPOPT's default 4).  Off (0), a solve
+    # that starts near a solution takes full Newton steps instead of shortened corrected ones (measured:
+    # the 60-point able gait from the shipped reference, 137 -> 87 iterations, and 31 with the warm-start
+    # settings below; from Winter's data 584 -> 384; Umberger's W_reg 0 step of chapter V from its
+    # stored S4 solution, 5 chains, 628-2391 iterations and one failure -> 199-1692, all solved).
+    max_soc: int = 0
     print_level: int = 0
     # Warm starts (chapter V's epsilon steps, studies/random_starts.yaml): IPOPT's initial barrier
     # parameter and how far it moves the start into the interior of the bounds (bound_push, bound_frac);
@@ -90,6 +102,7 @@ class SolverSettings:
             "ipopt.mumps_pivot_order": self.mumps_pivot_order,
             "ipopt.mumps_permuting_scaling": self.mumps_permuting_scaling,
             "ipopt.perturb_always_cd": "yes" if self.perturb_always_cd else "no",
+            "ipopt.max_soc": self.max_soc,
             "ipopt.print_level": self.print_level,
             "ipopt.sb": "yes",
             "print_time": False,

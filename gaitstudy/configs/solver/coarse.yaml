@@ -6,3 +6,4 @@ max_iter: 1500
 mumps_pivot_order: 5
 mumps_permuting_scaling: 0
 perturb_always_cd: true
+max_soc: 0

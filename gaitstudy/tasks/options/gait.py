@@ -201,6 +201,8 @@ class SolverOptions(_Part):
     mumps_permuting_scaling: Integer = Field(_SOLVER.mumps_permuting_scaling, ge=0, le=7,
                                              description="MUMPS permuting scaling 0..7 (0: off, 7: automatic)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
+    max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
+                             description="IPOPT second-order corrections per trial step 0..100 (0: none)")
     print_level: Integer = Field(_SOLVER.print_level, ge=0, le=12, description="IPOPT output 0..12")
     mu_init: Optional[Positive] = Field(_SOLVER.mu_init, description="IPOPT mu_init, > 0; null: IPOPT's default 0.1")
     bound_push: Optional[Number] = Field(_SOLVER.bound_push, gt=0, lt=1,
