@@ -293,9 +293,10 @@ def _best_solutions(doc: _Doc, results: StudyResults) -> None:
             "(ce_power_net_w_per_kg) is not negative: a negative net over a level-walking cycle means energy "
             "drawn from the discretisation error of an unresolved fast motion, the solutions chapter V "
             "rejects ('unresolved' counts the successes left out).", "",
-            "Metabolic rate by each original model (W/kg, mean over the cycle, no basal rate), the objective "
-            "and the job. Bold: in each model's column, the lowest metabolic rate over the final conditions "
-            "(per subject), i.e. the objective whose solution that model rates cheapest.", "")
+            "Laid out as the dissertation's Table IX: a column per final condition (objective), a row per "
+            "original model rating that condition's best solution (W/kg, mean over the cycle, no basal "
+            "rate), then the objective, the unresolved count and the job. Bold: in each row, the lowest "
+            "metabolic rate (per subject), i.e. the objective whose solution that model rates cheapest.", "")
     unfinished = int((results.table["state"] == "missing").sum())
     doc.notes([f"{unfinished} job(s) not finished: until they are, a condition none of whose dependants has "
                "finished counts as final"] if unfinished else [])

@@ -448,18 +448,25 @@ def best_metabolic_table(results: StudyResults) -> pd.DataFrame:
 
 
 def best_metabolic_markdown(table: pd.DataFrame) -> str:
-    """best_metabolic_table as Markdown, a column per model headed '<model> (W/kg)'; bold: in each model's
-    column the lowest rate over the final conditions (per subject), i.e. the objective whose best
-    solution that model rates cheapest (ties all bold)."""
+    """best_metabolic_table laid out as the dissertation's Table IX: per subject a row per original
+    model ('rated by': '<model> (W/kg)') and a column per final condition (the objective whose best
+    solution is rated); bold: in each row the lowest rate, i.e. the solution that model rates
+    cheapest (ties all bold).  Then the rows objective, unresolved and job_id of each column."""
     models = [c for c in table.columns if METABOLIC_RATE.fullmatch(c)]
-    shown = table.astype(object)
-    groups = table.groupby("subject", dropna=False) if "subject" in table.columns else [(None, table)]
-    for _, rows in groups:
+    conditions = list(dict.fromkeys(table["condition"]))
+    groups = (table.groupby("subject", dropna=False, sort=False) if "subject" in table.columns
+              else [(None, table)])
+    rows = []
+    for subject, cells in groups:
+        by_condition = cells.set_index("condition").reindex(conditions)
+        lead = {} if subject is None else {"subject": subject}
         for c in models:
-            lowest = rows.index[rows[c] == rows[c].min()]
-            shown.loc[lowest, c] = [f"**{_fmt(v)}**" for v in rows.loc[lowest, c]]
-    names = {c: f"{METABOLIC_RATE.fullmatch(c)[1]} (W/kg)" for c in models}
-    return markdown(shown.rename(columns=names))
+            rates = by_condition[c]
+            bold = {k: f"**{_fmt(v)}**" for k, v in rates.items() if v == rates.min()}
+            rows.append({**lead, "rated by": f"{METABOLIC_RATE.fullmatch(c)[1]} (W/kg)", **rates.to_dict(), **bold})
+        rows += [{**lead, "rated by": extra, **by_condition[extra].to_dict()}
+                 for extra in ("objective", "unresolved", "job_id")]
+    return markdown(pd.DataFrame(rows))
 
 
 def muscle_use_table(best: pd.DataFrame, trajectories: Sequence[Trajectory]) -> pd.DataFrame:

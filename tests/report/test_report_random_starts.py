@@ -1,5 +1,5 @@
 """The report of a random-start study (chapter V): Table IX analogue (metabolic rate of the best
-solution of each final condition by every model, the lowest per model in bold), muscle use and the
+solution of each final condition by every model, the lowest per model's row in bold), muscle use and the
 figure 36 analogues, over the final conditions of the guess chains only."""
 
 from __future__ import annotations
@@ -119,23 +119,27 @@ def markdown_cells(text: str) -> pd.DataFrame:
     return pd.DataFrame(body, columns=header)
 
 
-def test_bold_cells_are_the_lowest_rate_of_each_model_column_per_subject(chained):
+def test_table_ix_has_a_row_per_model_and_bolds_the_lowest_rate_of_each_row(chained):
+    """The dissertation's layout: columns the final conditions, rows the rating models (per subject)."""
     table = tables.best_metabolic_table(load_study(chained.path))
     cells = markdown_cells(tables.best_metabolic_markdown(table))
-    assert [c for c in cells.columns if c.endswith("(W/kg)")] == [f"{m} (W/kg)" for m in MODELS]
+    assert list(cells.columns) == ["subject", "rated by", *FINAL]
+    extras = ["objective", "unresolved", "job_id"]
+    assert cells["rated by"].tolist() == 2 * ([f"{m} (W/kg)" for m in MODELS] + extras)
     best = expected_best(chained.truth)
     for m in MODELS:
         column = f"metabolic_rate_{m}_w_per_kg"
         lowest = {(int(s), c) for s, c in best.loc[best.groupby("subject")[column].idxmin(), ["subject", "condition"]]
                   .itertuples(index=False)}
-        bold = {(int(s), c) for s, c, v in cells[["subject", "condition", f"{m} (W/kg)"]].itertuples(index=False)
-                if v.startswith("**") and v.endswith("**")}
+        row = cells[cells["rated by"] == f"{m} (W/kg)"].set_index("subject")
+        bold = {(int(s), c) for s in row.index for c in FINAL
+                if row.at[s, c].startswith("**") and row.at[s, c].endswith("**")}
         assert bold == lowest, m
-    assert cells.loc[(cells["subject"] == "0") & (cells["condition"] == "U3"), "umberger (W/kg)"].item() == \
-        f"**{2.5 + 0.02:.4g}**"
-    assert cells.loc[(cells["subject"] == "1") & (cells["condition"] == "B"), "umberger (W/kg)"].item() == \
-        f"**{2.8 + 0.1 + 0.03:.4g}**"  # subject 1 has no U3 solution: its lowest is B
-    assert not cells["objective"].str.contains(r"\*").any()
+    umberger = cells[cells["rated by"] == "umberger (W/kg)"].set_index("subject")
+    assert umberger.at["0", "U3"] == f"**{2.5 + 0.02:.4g}**"
+    assert umberger.at["1", "B"] == f"**{2.8 + 0.1 + 0.03:.4g}**"  # subject 1 has no U3 solution: its lowest is B
+    assert umberger.at["1", "U3"] == ""
+    assert not cells[cells["rated by"].isin(extras)][FINAL].apply(lambda c: c.str.contains(r"\*")).any(axis=None)
 
 
 def hand_muscle_use(path, side_rows) -> tuple[np.ndarray, np.ndarray]:
@@ -186,7 +190,7 @@ def test_report_of_a_random_start_study(chained):
     text = report.read_text()
     folder = report.parent
     assert "## Best solutions of the final conditions (Table IX and figure 36 analogues)" in text
-    assert "Bold: in each model's column, the lowest metabolic rate over the final conditions" in text
+    assert "Bold: in each row, the lowest metabolic rate (per subject)" in text
     for table in ("best_metabolic", "muscle_use"):
         assert f"](tables/{table}.csv)" in text and (folder / "tables" / f"{table}.md").is_file()
     written = pd.read_csv(folder / "tables" / "best_metabolic.csv")
