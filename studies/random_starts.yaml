@@ -63,10 +63,18 @@
 # `replicates: 10` as above (the seeds differ again: the preset changed): 54 min wall, job times 6383 s
 # (S1 1226 s, was 2434; S5 1293, S6 2300); 293 solved, 6 failed, 1 skipped; 13 steps retried, 7 of
 # them then solved.  Chains completed through S6: effort 10, Lichtwark 10, Houdijk 10, Bhargava 9,
-# Umberger 5 (S5 9/10, S6 5 of the 9).  An epsilon ladder without regularisation is the next lever:
-# in three chains whose S5 failed from their stored S4 solutions, Umberger without regularisation
-# solved at epsilon 0.01 (175-482 iterations), then at 0.003 in two (1588, 2510) and in the third
-# through 0.005 (932 + 1576); the step on to 0.001 still failed (2 of 2, 3000 iterations).
+# Umberger 5 (S5 9/10, S6 5 of the 9).
+#
+# Second-order corrections off (2026-12-16; solver max_soc 0, since then in the solver presets).
+# IPOPT's second-order corrections shortened the Newton steps near a solution: Umberger's S5 from
+# five stored S4 solutions took 199-1692 instead of 628-2391 iterations, and the one that had failed
+# (twice 3000) solved in 286.  The full study, 25 replicates (`gaitstudy run` --jobs 2 on this 2-core
+# machine): 50 min 13 s wall, job times 5973 s (S1 2916 s, S2 291, S3 494, S4 607, S5 703, S6 962;
+# 2-worker efficiency 0.99); 750 of 750 jobs solved, 3 S1 starts (Lichtwark 2, Bhargava 1) by the
+# retry.  Chains completed through S6: 25 of 25 for every objective (the dissertation: effort 24,
+# Umberger 3, Bhargava 22, Houdijk 22, Lichtwark 25).  Resolved S6 solutions (net CE power >= 0)
+# within 1 % of the best: effort 13 of 22 (0.1594), Umberger 12 of 24 (1.753; all 24 within 2 %),
+# Bhargava 19 of 23 (1.791), Houdijk 14 of 23 (1.401), Lichtwark 22 of 25 (2.899).
 #
 # `gaitstudy report` writes the Table VIII analogue (status x condition), the replicates table
 # (successes, best objective, how many within 1 % of it), the Table IX analogue (the best S6 solution of

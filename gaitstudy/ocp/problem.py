@@ -73,6 +73,9 @@ class SolverSettings:
     # Warm starts (chapter V's epsilon steps, studies/random_starts.yaml): IPOPT's initial barrier
     # parameter and how far it moves the start into the interior of the bounds (bound_push, bound_frac);
     # None: IPOPT's defaults (0.1, 0.01, 0.01), which push a start from a nearby solution away from it.
+    # WARM_START, measured at 60 points: five virtual subjects (1.55-1.95 m, 50-100 kg) from the shipped
+    # reference 87-203 -> 25-98 iterations, TTA1 from the able solution 158 -> 45, the same optima; but
+    # the speed-continuation steps 0.9 and 1.325 m/s 96 -> 127 and 134 -> 151: a study's choice.
     mu_init: Optional[float] = None
     bound_push: Optional[float] = None
     bound_frac: Optional[float] = None
