@@ -47,7 +47,10 @@ class SolverSettings:
     reaches lower optima (TTA1 warm 0.73224 against 0.73797; 0.2-2.4 % lower in the five
     muscle-driven regression jobs), but it re-solves from an optimum in 317 iterations where exact
     needs under 100, and it fails the first step of a tracking + metabolic (weight 1) epsilon
-    continuation.  So exact stays the default and auto is a study's choice.
+    continuation.  So exact stays the default and auto is a study's choice.  Since second-order
+    corrections are off (``max_soc``), exact is also the faster from a solution (``gaitstudy bench
+    gait``: from the reference 87 against 194 iterations, 31 against 251 with WARM_START); L-BFGS still
+    ends lower (from Winter's data 0.39802 against 0.40635).
     """
 
     hessian: str = "exact"
