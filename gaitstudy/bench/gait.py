@@ -9,9 +9,10 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
   ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-4,
                            bound_push = bound_frac = 1e-8 instead of 0.1, 0.01, 0.01)
 for ``hessian`` = exact (SolverSettings' default), limited-memory and auto (SolverSettings.for_start:
-exact from standing and Winter's data, limited-memory from the reference and from the able solution).  Each row:
-status, iterations, solve s, setup s (NLP build or load from disk, first use of the structure),
-objective, worst fraction of the cycle within 1 SD of Winter (tracked signals), and the split of the solve time: function evaluations
+exact from standing and Winter's data, limited-memory from the reference and from the able
+solution).  Each row: status, iterations, solve s, setup s (NLP build or load from disk, first use
+of the structure), objective, worst fraction of the cycle within 1 SD of Winter (tracked signals),
+and the split of the solve time: function evaluations
 (objective, gradient, constraint Jacobian, Lagrangian Hessian; CasADi's t_wall_nlp_*) versus the rest
 (IPOPT: linear algebra, i.e. MUMPS factorisations and solves, plus its own bookkeeping), inertia
 corrections (iterations with a Hessian regularisation delta_w > 0) and mean lg(delta_w) over them.
