@@ -82,16 +82,13 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
     setup = _setup(able, p_winter)
     winter = solve_gait(able, p_winter, guess="winter")
     rows.append(_row("able from Winter", p_winter.solver.hessian, winter, setup))
-    setup = _setup(able, p_warm)
-    rows.append(_row("able from reference", warm, solve_gait(able, p_warm, guess="reference"), setup))
-    setup = _setup(tta, p_warm)
-    rows.append(_row("TTA1 warm from 'able from Winter'", warm, solve_gait(tta, p_warm, guess=winter), setup))
     p_near = replace(p_warm, solver=replace(p_warm.solver, **WARM_START))
-    setup = _setup(able, p_near)
-    rows.append(_row("able from reference, warm-start settings", warm,
-                     solve_gait(able, p_near, guess="reference"), setup))
-    setup = _setup(tta, p_near)
-    rows.append(_row("TTA1 warm, warm-start settings", warm, solve_gait(tta, p_near, guess=winter), setup))
+    for case, model, problem, guess in (("able from reference", able, p_warm, "reference"),
+                                        ("TTA1 warm from 'able from Winter'", tta, p_warm, winter),
+                                        ("able from reference, warm-start settings", able, p_near, "reference"),
+                                        ("TTA1 warm, warm-start settings", tta, p_near, winter)):
+        setup = _setup(model, problem)
+        rows.append(_row(case, warm, solve_gait(model, problem, guess=guess), setup))
     return rows
 
 

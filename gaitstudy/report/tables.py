@@ -462,7 +462,8 @@ def best_metabolic_markdown(table: pd.DataFrame) -> str:
         lead = {} if subject is None else {"subject": subject}
         for c in models:
             rates = by_condition[c]
-            bold = {k: f"**{_fmt(v)}**" for k, v in rates.items() if v == rates.min()}
+            lowest = rates.min()
+            bold = {k: f"**{_fmt(v)}**" for k, v in rates.items() if v == lowest}
             rows.append({**lead, "rated by": f"{METABOLIC_RATE.fullmatch(c)[1]} (W/kg)", **rates.to_dict(), **bold})
         rows += [{**lead, "rated by": extra, **by_condition[extra].to_dict()}
                  for extra in ("objective", "unresolved", "job_id")]

@@ -38,7 +38,7 @@ from .. import walk
 from ..model import Gait2D
 from ..npz import write_npz
 from ..ocp import multicycle
-from ..ocp.problem import GaitProblem
+from ..ocp.problem import WARM_START, GaitProblem
 from ..ocp.solution import Solution
 from ..ocp.stochastic import sample_noise
 from .base import JobResult, TaskError
@@ -69,8 +69,8 @@ def load_start(path: Path, nlp: multicycle.BuiltMultiCycle, speed: float) -> np.
 
 
 def cold_start(problem: GaitProblem) -> GaitProblem:
-    """``problem`` without the warm-start settings (mu_init, bound_push, bound_frac: IPOPT's defaults)."""
-    return replace(problem, solver=replace(problem.solver, mu_init=None, bound_push=None, bound_frac=None))
+    """``problem`` without the warm-start settings (the fields of WARM_START: IPOPT's defaults)."""
+    return replace(problem, solver=replace(problem.solver, **dict.fromkeys(WARM_START)))
 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
