@@ -57,7 +57,9 @@ options:
     cycle: full
     speed_m_per_s: 1.0
     weights: {tracking: 1.0, effort: 10.0}
-  start: {guess: standing, speeds: [0.5]}
+  # coarse_nodes off: the figures above come from the chain on the problem's points; the coarse
+  # first stage of a cold start (start.coarse_nodes: auto, the default) was not run on this study.
+  start: {guess: standing, speeds: [0.5], coarse_nodes: off}
 subjects:
   count: 20
   seed: 4

@@ -15,7 +15,9 @@ options:
     cycle: full
     speed_m_per_s: 1.325
     weights: {tracking: 1.0, effort: 10.0, asymmetry: 0.0}
-  start: {guess: standing, speeds: [0.5, 0.9]}
+  # coarse_nodes off: the figures above come from the chain on the problem's points; the coarse
+  # first stage of a cold start (start.coarse_nodes: auto, the default) was not run on this study.
+  start: {guess: standing, speeds: [0.5, 0.9], coarse_nodes: off}
 subjects:
   explicit: [{height_m: 1.80, mass_kg: 75.0}]
 factors:

@@ -4,6 +4,8 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
   standing                 static standing (the first guess of the chain)
   chain from standing      standing -> 0.5 -> 0.9 -> 1.325 m/s (speed continuation), one row per step
   from Winter              Winter's data as the guess
+  ... coarse mesh first    the last two with the speed chain on the coarse mesh of ``coarse_nodes:
+                           auto`` (10 points), then 60 points from it (ocp.continuation)
   from reference           the shipped reference solution (``start: {guess: reference}``)
   TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter' solution
   ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-4,
@@ -23,12 +25,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from typing import Optional
 
 import numpy as np
 
 from ..model import Gait2D, ProsthesisParameters, default_parameters
+from ..ocp.continuation import coarse_nodes, speed_continuation
 from ..ocp.nlp_store import built_nlp
 from ..ocp.problem import WARM_START, GaitProblem
+from ..ocp.solution import Solution
 from ..ocp.solve import solve_gait
 from ..ocp.standing import solve_standing
 from ..outcomes import within_sd
@@ -62,26 +67,34 @@ def _setup(model: Gait2D, problem: GaitProblem) -> float:
     return time.perf_counter() - start
 
 
+def chain_rows(case: str, model: Gait2D, problem: GaitProblem, guess: str, speeds: tuple,
+               coarse: Optional[int]) -> tuple[list[dict], Solution]:
+    """One row per solve of the speed continuation from ``guess`` (on ``coarse`` points first, then
+    the problem's; ocp.continuation.speed_continuation), then a total row; and the last solution."""
+    setup = _setup(model, problem) + (_setup(model, replace(problem, nodes=coarse)) if coarse else 0.0)
+    chain = speed_continuation(model, problem, speeds, guess=guess, coarse=coarse)
+    rows = []
+    for sol in chain:
+        rows.append(_row(f"{case}: {sol.speed_m_per_s:g} m/s, {sol.nodes} points", problem.solver.hessian, sol, setup))
+        setup = 0.0
+    rows.append({"case": f"{case}: total", "hessian": problem.solver.hessian, "status": chain[-1].status,
+                 "iterations": sum(s.iterations for s in chain), "solve s": sum(s.wall_time_s for s in chain),
+                 "objective": chain[-1].objective, "worst within 1 SD": rows[-1]["worst within 1 SD"]})
+    return rows, chain[-1]
+
+
 def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -> list[dict]:
     """The cases of the module docstring for one Hessian strategy."""
     settings = replace(base.solver, hessian=strategy)
     p_chain = replace(base, solver=settings.for_start("standing", True))
     p_winter = replace(base, solver=settings.for_start("winter", True))
     p_warm = replace(base, solver=settings.for_start("reference", True))
-    rows, chain = [], []
-    setup = _setup(able, p_chain)
-    for speed in (*SPEEDS, base.speed_m_per_s):
-        sol = solve_gait(able, p_chain, guess=chain[-1] if chain else "standing", speed=speed)
-        chain.append(sol)
-        rows.append(_row(f"able {speed:g} m/s (chain from standing)", p_chain.solver.hessian, sol, setup))
-        setup = 0.0
-    rows.append({"case": "able: chain total", "hessian": strategy, "status": chain[-1].status,
-                 "iterations": sum(s.iterations for s in chain), "solve s": sum(s.wall_time_s for s in chain),
-                 "objective": chain[-1].objective})
+    coarse = coarse_nodes(able, p_chain, "standing", "auto")
+    rows = (chain_rows("able chain from standing", able, p_chain, "standing", SPEEDS, None)[0]
+            + chain_rows("able chain from standing, coarse mesh first", able, p_chain, "standing", SPEEDS, coarse)[0])
+    winter_rows, winter = chain_rows("able from Winter", able, p_winter, "winter", (), None)
+    rows += winter_rows + chain_rows("able from Winter, coarse mesh first", able, p_winter, "winter", (), coarse)[0]
     warm = p_warm.solver.hessian
-    setup = _setup(able, p_winter)
-    winter = solve_gait(able, p_winter, guess="winter")
-    rows.append(_row("able from Winter", p_winter.solver.hessian, winter, setup))
     p_near = replace(p_warm, solver=replace(p_warm.solver, **WARM_START))
     for case, model, problem, guess in (("able from reference", able, p_warm, "reference"),
                                         ("TTA1 warm from 'able from Winter'", tta, p_warm, winter),

@@ -2,28 +2,69 @@
 -> prosthesis -> alignment, are chained by the study runner through ``guess:``.)
 
   speed:     standing -> gait at increasing speeds -> the problem's speed (one NLP: speed is a parameter)
+  mesh:      the speed chain of a cold start on a coarse mesh (``coarse_nodes`` points per simulated
+             interval), then the problem's mesh from its last solution
   epsilon:   the smoothing of a metabolic objective, 1e-2 then 1e-3 (chapter V)
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Optional
 
 from ..model.gait2d import Gait2D
-from .problem import DEFAULT_SPEEDS, GaitProblem
+from .problem import DEFAULT_SPEEDS, WARM_START, GaitProblem
 from .solution import Solution
 from .solve import solve_gait
+from .transcription import cycle_fraction
+
+# The coarse mesh of ``coarse_nodes: auto``: this many points per gait cycle (10 for a full cycle, 5 for
+# a half), for a muscle-driven model started from these guesses, when the problem has at least
+# COARSE_RATIO times as many points.  Measured at 60 points (1.325 m/s, tracking + 10 effort, one core,
+# ``gaitstudy bench gait``): from Winter's data 384 -> 355 iterations in all, 14.9 -> 3.6 s, objective
+# 0.40635 -> 0.40119; the chain from standing 636 -> 441, 24.7 -> 4.6 s, 0.40635 -> 0.40210.  Two
+# processes at once (so the seconds are inflated): TTA1 from standing 91 -> 11 s, 0.7379 -> 0.7347;
+# with a metabolic term (weight 0.01) 39 -> 8.6 s, 0.4293 -> 0.4243; a 1.55 m / 50 kg subject 23 -> 3.4
+# s, 0.4555 -> 0.4257; a half cycle of 30 points (5 coarse) 9.2 -> 4.2 s, 0.4033 -> 0.3991.  Not for
+# the torque-driven model (60 -> 13 s, but to a higher optimum, 1.80 against 1.48) or random starts.
+COARSE_POINTS_PER_CYCLE = 10
+COARSE_RATIO = 3
+COARSE_STARTS = ("standing", "winter")
+
+
+def coarse_nodes(model: Gait2D, problem: GaitProblem, guess, setting="auto") -> Optional[int]:
+    """The points per simulated interval of the coarse mesh a start from ``guess`` solves on first, or
+    None for none.  ``setting``: 'off', a number of points, or 'auto' (COARSE_POINTS_PER_CYCLE above)."""
+    if setting == "off":
+        return None
+    if setting != "auto":
+        return int(setting)
+    coarse = round(COARSE_POINTS_PER_CYCLE * cycle_fraction(problem.cycle))
+    cold = isinstance(guess, str) and guess in COARSE_STARTS
+    return coarse if cold and model.muscle_driven and problem.nodes >= COARSE_RATIO * coarse else None
+
+
+def warm_settings(problem: GaitProblem) -> GaitProblem:
+    """``problem`` with WARM_START for the IPOPT fields it leaves at IPOPT's defaults (None)."""
+    solver = problem.solver
+    return replace(problem, solver=replace(solver, **{k: v for k, v in WARM_START.items()
+                                                      if getattr(solver, k) is None}))
 
 
 def speed_continuation(model: Gait2D, problem: GaitProblem, speeds=DEFAULT_SPEEDS,
-                       guess="standing", seed: int = 0) -> list[Solution]:
+                       guess="standing", seed: int = 0, coarse: Optional[int] = None) -> list[Solution]:
     """Solutions at each of ``speeds`` and finally at problem.speed_m_per_s, the first from ``guess``
-    (``seed`` seeds a random guess).  A ``hessian: auto`` is resolved once, for ``guess``, and
-    kept through the chain."""
+    (``seed`` seeds a random guess).  With ``coarse`` (points per simulated interval) the chain is
+    solved with that many points and one more solve follows on the problem's points, from the last
+    coarse solution with :func:`warm_settings`.  A ``hessian: auto`` is resolved once, for ``guess``,
+    and kept through the chain."""
     problem = replace(problem, solver=problem.solver.for_start(guess, model.muscle_driven))
+    mesh = problem if coarse is None else replace(problem, nodes=coarse)
     chain: list[Solution] = []
     for speed in (*speeds, problem.speed_m_per_s):
-        chain.append(solve_gait(model, problem, guess=chain[-1] if chain else guess, seed=seed, speed=speed))
+        chain.append(solve_gait(model, mesh, guess=chain[-1] if chain else guess, seed=seed, speed=speed))
+    if coarse is not None:
+        chain.append(solve_gait(model, warm_settings(problem), guess=chain[-1], seed=seed))
     return chain
 
 

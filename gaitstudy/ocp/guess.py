@@ -206,22 +206,27 @@ def random_gait(model: Gait2D, problem: GaitProblem, speed: float, seed: int) ->
 
 def resample(traj: Trajectory, nodes: int, speed: float, half_cycle: bool = False) -> Trajectory:
     """The trajectory at ``nodes`` equally spaced points of the same interval (periodic cubic spline
-    of everything but the hip x), moved to walking speed ``speed``: hip x and its rate are shifted by
-    the change of speed."""
+    over the gait cycle of everything but the hip x), moved to walking speed ``speed``: hip x and its
+    rate are shifted by the change of speed.  A half cycle is first unfolded to the full cycle (its
+    second half the mirrored first, eq 6.31) and the first half of the resampled cycle kept."""
     X, U = traj.X.copy(), traj.U.copy()
     n = X.shape[1]
     interval = traj.T * cycle_fraction("half" if half_cycle else "full")
     if n != nodes:
         if half_cycle:
-            raise ValueError("resampling a half-cycle trajectory to another number of points is not supported")
-        old, new = np.arange(n + 1) / n, np.arange(nodes) / nodes
-        X[0] -= traj.speed * interval * old[:-1]  # periodic once the forward motion is removed
+            mirror = layout.mirror_permutation(X.shape[0] > 2 * layout.NQ)
+            second = X[mirror["x"]]
+            second[0] += traj.speed * interval
+            X, U = np.hstack([X, second]), np.hstack([U, U[mirror["u"]]])
+        cycle = X.shape[1]
+        old, new = np.arange(cycle + 1) / cycle, np.arange(nodes) / (cycle // n * nodes)
+        X[0] -= traj.speed * traj.T * old[:-1]  # periodic once the forward motion is removed
 
         def spline(a):
             return CubicSpline(old, np.hstack([a, a[:, :1]]), axis=1, bc_type="periodic")(new)
 
         X, U = spline(X), spline(U)
-        X[0] += traj.speed * interval * new
+        X[0] += traj.speed * traj.T * new
     X[0] += (speed - traj.speed) * interval * np.arange(nodes) / nodes
     X[layout.NQ] += speed - traj.speed
     return Trajectory(X, U, traj.T, speed)

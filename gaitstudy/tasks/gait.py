@@ -14,7 +14,7 @@ from typing import Optional
 
 from .. import outcomes
 from ..model import Gait2D, ModelParameters, ParameterError
-from ..ocp.continuation import speed_continuation
+from ..ocp.continuation import coarse_nodes, speed_continuation
 from ..ocp.guess import RANDOM_GUESSES
 from ..ocp.problem import GaitProblem, SolverSettings
 from ..ocp.solution import Solution
@@ -30,13 +30,15 @@ class GaitJob:
     problem: GaitProblem
     guess: str
     speeds: tuple
+    coarse_nodes: object  # 'auto', 'off' or a number of points (StartOptions.coarse_nodes)
 
 
 def prepare(options: dict, subject: Optional[dict]) -> GaitJob:
     """The model of ``subject`` and the problem of ``options`` (parsed by GaitOptions: a TaskError names
     the option; a subject the model refuses is a TaskError naming 'subject')."""
     opts = parse(GaitOptions, options)
-    return GaitJob(subject_parameters(opts, subject), opts.gait_problem(), opts.start.guess, opts.start.speeds)
+    return GaitJob(subject_parameters(opts, subject), opts.gait_problem(), opts.start.guess, opts.start.speeds,
+                   opts.start.coarse_nodes)
 
 
 def subject_parameters(opts: GaitOptions, subject: Optional[dict]) -> ModelParameters:
@@ -49,12 +51,17 @@ def subject_parameters(opts: GaitOptions, subject: Optional[dict]) -> ModelParam
 
 
 def start_chain(model: Gait2D, problem: GaitProblem, guess: str, speeds: tuple, seed: int,
-                random_start: bool) -> tuple[list[Solution], str]:
+                random_start: bool, coarse="auto") -> tuple[list[Solution], str]:
     """The speed continuation from the start guess (``random_start`` replaces a guess that is not
-    random by 'random', seeded by ``seed``) and its description 'guess -> speed -> ...'."""
+    random by 'random', seeded by ``seed``), on a coarse mesh first as ``coarse`` (StartOptions.coarse_nodes)
+    resolves, and its description 'guess -> speed -> ...'."""
     kind = guess if guess in RANDOM_GUESSES or not random_start else "random"
-    chain = speed_continuation(model, problem, speeds, guess=kind, seed=seed)
-    return chain, " -> ".join([kind] + [f"{s:g} m/s" for s in (*speeds, problem.speed_m_per_s)])
+    points = coarse_nodes(model, problem, kind, coarse)
+    chain = speed_continuation(model, problem, speeds, guess=kind, seed=seed, coarse=points)
+    steps = [f"{s:g} m/s" for s in (*speeds, problem.speed_m_per_s)]
+    if points is not None:
+        steps = [f"{s} ({points} points)" for s in steps] + [f"{problem.nodes} points"]
+    return chain, " -> ".join([kind] + steps)
 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
@@ -68,13 +75,13 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
         chain = [solve_gait(model, job.problem, guess=Solution.load(guess), seed=seed)]
         start = "trajectory of the guess job"
     else:
-        chain, start = start_chain(model, job.problem, job.guess, job.speeds, seed, random_start)
+        chain, start = start_chain(model, job.problem, job.guess, job.speeds, seed, random_start, job.coarse_nodes)
     sol = chain[-1]
     return JobResult(
         status=sol.status, success=sol.success, iterations=sum(s.iterations for s in chain),
         wall_time_s=sum(s.wall_time_s for s in chain), objective=sol.objective, terms=dict(sol.terms),
         weights=dict(sol.weights), outcomes=gait_outcomes(sol) if sol.success else {},
-        attempts=[{"start": start, "chain": [{"speed_m_per_s": s.speed_m_per_s, "status": s.status,
+        attempts=[{"start": start, "chain": [{"speed_m_per_s": s.speed_m_per_s, "nodes": s.nodes, "status": s.status,
                                               "iterations": s.iterations, "wall_time_s": s.wall_time_s,
                                               "hessian": s.problem["solver"]["hessian"]}
                                              for s in chain]}],

@@ -86,9 +86,10 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
         z0, source = load_start(guess, nlp, problem.speed_m_per_s), "trajectory of the guess job"
     else:
         chain, source = start_chain(model, cold_start(problem), opts.start.guess, opts.start.speeds, seed,
-                                    random_start)
+                                    random_start, opts.start.coarse_nodes)
         last = chain[-1]
-        attempts.append({"deterministic_interval": [{"speed_m_per_s": c.speed_m_per_s, "status": c.status,
+        attempts.append({"deterministic_interval": [{"speed_m_per_s": c.speed_m_per_s, "nodes": c.nodes,
+                                                    "status": c.status,
                                                     "iterations": c.iterations, "wall_time_s": c.wall_time_s}
                                                    for c in chain]})
         if not last.success:

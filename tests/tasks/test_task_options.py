@@ -151,6 +151,13 @@ GAIT_BAD = [
     ({"start": {"speeds": 0.5}}, "options.start.speeds"),
     ({"start": {"speeds": [0.5, -0.1]}}, "options.start.speeds.1"),
     ({"start": {"speeds": [0.1] * 21}}, "options.start.speeds"),
+    ({"start": {"coarse_nodes": 3}}, "options.start.coarse_nodes"),
+    ({"start": {"coarse_nodes": 10.0}}, "options.start.coarse_nodes"),
+    ({"start": {"coarse_nodes": "fine"}}, "options.start.coarse_nodes"),
+    ({"start": {"coarse_nodes": True}}, "options.start.coarse_nodes"),
+    ({"start": {"coarse_nodes": 60}}, "options.start.coarse_nodes"),  # not below problem.nodes
+    ({"problem": {"weights": {"tracking": 1.0, "asymmetry": 1.0}}, "start": {"coarse_nodes": 11}},
+     "options.start.coarse_nodes"),
 ]
 
 

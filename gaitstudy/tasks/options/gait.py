@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 from functools import lru_cache
-from typing import ClassVar, Literal, Optional
+from typing import ClassVar, Literal, Optional, Union
 
 from pydantic import Field, field_validator, model_validator
 
@@ -223,6 +223,21 @@ class StartOptions(Section):
     speeds: tuple[NonNegative, ...] = Field(
         DEFAULT_SPEEDS, max_length=MAX_SPEEDS,
         description=f"continuation speeds (m/s) solved before the problem's speed, at most {MAX_SPEEDS}; [] solves it directly")
+    coarse_nodes: Union[Literal["auto", "off"], Integer] = Field(
+        "auto", description="solve the speed continuation on this many points per simulated interval first, "
+                            "then the problem's points from it: a number below problem.nodes (even with an "
+                            "asymmetry term), off (or false), or auto (10 points per gait cycle for a muscle-driven "
+                            "model started from standing or winter, when problem.nodes is at least 3 times "
+                            "that; gaitstudy.ocp.continuation.coarse_nodes)")
+
+    @field_validator("coarse_nodes", mode="before")
+    @classmethod
+    def _coarse(cls, value):
+        if value is False:  # YAML reads an unquoted off as false
+            return "off"
+        if value in ("auto", "off") or (type(value) is int and value >= 4):
+            return value
+        raise ValueError(f"expected auto, off or an integer of at least 4, got {value!r}")
 
 
 @register
@@ -255,6 +270,13 @@ class GaitOptions(Section):
                                 "(gaitstudy.model.layout.state_names / control_names)")
         _check_model(self.model)  # the dataclasses' own checks, for the reference body
         self.gait_problem()
+        coarse = self.start.coarse_nodes
+        if isinstance(coarse, int):
+            if coarse >= self.problem.nodes:
+                raise RuleError(("start", "coarse_nodes"), f"must be below problem.nodes ({self.problem.nodes}), "
+                                                           f"got {coarse}")
+            if "asymmetry" in self.gait_problem().terms and coarse % 2:
+                raise RuleError(("start", "coarse_nodes"), f"must be even with an asymmetry term, got {coarse}")
         return self
 
     def parameters(self, subject: Optional[dict] = None) -> ModelParameters:
