@@ -28,9 +28,7 @@ options:
     scheme: backward_euler
     speed_m_per_s: 1.325
     weights: {effort: 10.0, regularisation: 1.0e-4}
-  # coarse_nodes off: the figures above come from the chain on the problem's points; the coarse
-  # first stage of a cold start (start.coarse_nodes: auto, the default) was not run on this study.
-  start: {guess: standing, coarse_nodes: off}
+  start: {guess: standing}
   solver: {max_iter: 1000}
   noise: {cycles: 5, distribution: uniform, feedback: shared, seed: 0, joints: [hip_r, knee_r, hip_l, knee_l],
           max_gain_p: 10.0, max_gain_d: 1.0}

@@ -19,9 +19,13 @@ def test_auto_is_ten_points_per_cycle_for_a_muscle_driven_cold_start(able_model,
     assert coarse_nodes(able_model, GaitProblem(nodes=nodes, cycle=cycle), guess) == expected
 
 
-def test_auto_leaves_the_torque_driven_model_and_solutions_alone(able_model, torque_model):
+def test_auto_leaves_the_torque_driven_model_problems_without_tracking_and_solutions_alone(able_model,
+                                                                                          torque_model):
     problem = GaitProblem(nodes=60)
     assert coarse_nodes(torque_model, problem, "standing") is None
+    untracked = GaitProblem(nodes=60, weights={"effort": 10.0, "regularisation": 1e-4})
+    assert coarse_nodes(able_model, untracked, "standing") is None
+    assert coarse_nodes(able_model, untracked, "standing", 20) == 20
     assert coarse_nodes(able_model, problem, object()) is None  # a trajectory or solution
     assert coarse_nodes(torque_model, problem, "standing", 12) == 12
     assert coarse_nodes(able_model, problem, "standing", "off") is None

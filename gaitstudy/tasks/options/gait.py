@@ -227,8 +227,8 @@ class StartOptions(Section):
         "auto", description="solve the speed continuation on this many points per simulated interval first, "
                             "then the problem's points from it: a number below problem.nodes (even with an "
                             "asymmetry term), off (or false), or auto (10 points per gait cycle for a muscle-driven "
-                            "model started from standing or winter, when problem.nodes is at least 3 times "
-                            "that; gaitstudy.ocp.continuation.coarse_nodes)")
+                            "model started from standing or winter with a tracking term, when problem.nodes "
+                            "is at least 3 times that; gaitstudy.ocp.continuation.coarse_nodes)")
 
     @field_validator("coarse_nodes", mode="before")
     @classmethod
