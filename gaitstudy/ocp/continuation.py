@@ -20,15 +20,16 @@ from .transcription import cycle_fraction
 
 # The coarse mesh of ``coarse_nodes: auto``: this many points per gait cycle (10 for a full cycle, 5 for
 # a half), for a muscle-driven model started from these guesses on a problem that tracks Winter's data,
-# when the problem has at least COARSE_RATIO times as many points.  Measured at 60 points (1.325 m/s, tracking + 10 effort, one core,
-# ``gaitstudy bench gait``): from Winter's data 384 -> 355 iterations in all, 14.9 -> 3.6 s, objective
-# 0.40635 -> 0.40119; the chain from standing 636 -> 441, 24.7 -> 4.6 s, 0.40635 -> 0.40210.  Two
-# processes at once (so the seconds are inflated): TTA1 from standing 91 -> 11 s, 0.7379 -> 0.7347;
-# with a metabolic term (weight 0.01) 39 -> 8.6 s, 0.4293 -> 0.4243; a 1.55 m / 50 kg subject 23 -> 3.4
-# s, 0.4555 -> 0.4257; a half cycle of 30 points (5 coarse) 9.2 -> 4.2 s, 0.4033 -> 0.3991; TTA1 with an
-# asymmetry term (weight 0.001) 182 -> 13 s, 0.8204 -> 0.8188.  Not without tracking (effort 10 +
-# regularisation 1e-4: 90 -> 7 s, but to 0.800 against 0.149; 20 and 30 coarse points 0.246, 0.463), for
-# the torque-driven model (60 -> 13 s, but to a higher optimum, 1.80 against 1.48) or random starts.
+# when the problem has at least COARSE_RATIO times as many points.  Measured at 60 points (1.325 m/s,
+# tracking + 10 effort, one core, ``gaitstudy bench gait``): from Winter's data 384 -> 355 iterations in
+# all, 14.9 -> 3.6 s, objective 0.40635 -> 0.40119; the chain from standing 636 -> 441, 24.7 -> 4.6 s,
+# 0.40635 -> 0.40210.  Two processes at once (so the seconds are inflated): TTA1 from standing 91 -> 11
+# s, 0.7379 -> 0.7347; with a metabolic term (weight 0.01) 39 -> 8.6 s, 0.4293 -> 0.4243; a 1.55 m /
+# 50 kg subject 23 -> 3.4 s, 0.4555 -> 0.4257; a half cycle of 30 points (5 coarse) 9.2 -> 4.2 s, 0.4033
+# -> 0.3991; TTA1 with an asymmetry term (weight 0.001) 182 -> 13 s, 0.8204 -> 0.8188.  Not without
+# tracking (effort 10 + regularisation 1e-4: 90 -> 7 s, but to 0.800 against 0.149; 20 and 30 coarse
+# points 0.246, 0.463), for the torque-driven model (60 -> 13 s, but to a higher optimum, 1.80 against
+# 1.48) or random starts.
 COARSE_POINTS_PER_CYCLE = 10
 COARSE_RATIO = 3
 COARSE_STARTS = ("standing", "winter")
