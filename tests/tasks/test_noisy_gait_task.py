@@ -113,3 +113,17 @@ def test_warm_start_settings_reach_the_series_solve_only():
     chain = [a["deterministic_interval"] for a in (cold.attempts[0], hot.attempts[0])]
     assert [c["iterations"] for c in chain[0]] == [c["iterations"] for c in chain[1]]
     assert hot.solver["ipopt_options"]["ipopt.mu_init"] == 1e-4
+
+
+def test_the_deterministic_start_chain_takes_the_coarse_stage():
+    """start.coarse_nodes reaches the noisy task's deterministic chain (half cycle: 6 -> 12 points),
+    and the series is solved from the chain's last, fine-mesh solution."""
+    options = {"model": {"actuation": "torques"},
+               "problem": {"nodes": 12, "cycle": "half", "weights": {"tracking": 1.0, "effort": 0.001}},
+               "solver": {"tol": 1e-3, "constraint_tol": 1e-3},
+               "start": {"guess": "winter", "speeds": [], "coarse_nodes": 6}, "noise": {"cycles": 2, "amplitude_nm": 0.0}}
+    result = task_module("noisy_gait").solve(options, 0, None)
+    chain = result.attempts[0]["deterministic_interval"]
+    assert [c["nodes"] for c in chain] == [6, 12]
+    assert all(c["status"] == "Solve_Succeeded" for c in chain)
+    assert result.success
