@@ -30,7 +30,7 @@ from typing import Optional
 import numpy as np
 
 from ..model import Gait2D, ProsthesisParameters, default_parameters
-from ..ocp.continuation import coarse_nodes, speed_continuation, warm_settings
+from ..ocp.continuation import coarse_nodes, mesh_stages, speed_continuation
 from ..ocp.nlp_store import built_nlp
 from ..ocp.problem import WARM_START, GaitProblem
 from ..ocp.solution import Solution
@@ -71,8 +71,7 @@ def chain_rows(case: str, model: Gait2D, problem: GaitProblem, guess: str, speed
                coarse: Optional[int]) -> tuple[list[dict], Solution]:
     """One row per solve of the speed continuation from ``guess`` (on ``coarse`` points first, then
     the problem's; ocp.continuation.speed_continuation), then a total row; and the last solution."""
-    setup = (_setup(model, replace(problem, nodes=coarse)) + _setup(model, warm_settings(problem)) if coarse
-             else _setup(model, problem))
+    setup = sum(_setup(model, stage) for stage in mesh_stages(problem, coarse) if stage is not None)
     chain = speed_continuation(model, problem, speeds, guess=guess, coarse=coarse)
     rows = []
     for sol in chain:

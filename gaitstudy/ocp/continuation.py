@@ -48,6 +48,15 @@ def coarse_nodes(model: Gait2D, problem: GaitProblem, guess, setting="auto") -> 
     return coarse if cold and suited else None
 
 
+def mesh_stages(problem: GaitProblem, coarse: Optional[int]) -> tuple[GaitProblem, Optional[GaitProblem]]:
+    """The problem the speed chain is solved with and the problem of the solve on the problem's points
+    that follows it (None without ``coarse``): ``problem`` on ``coarse`` points, then
+    :func:`warm_settings`."""
+    if coarse is None:
+        return problem, None
+    return replace(problem, nodes=coarse), warm_settings(problem)
+
+
 def warm_settings(problem: GaitProblem) -> GaitProblem:
     """``problem`` with WARM_START for the IPOPT fields it leaves at IPOPT's defaults (None)."""
     solver = problem.solver
@@ -60,15 +69,15 @@ def speed_continuation(model: Gait2D, problem: GaitProblem, speeds=DEFAULT_SPEED
     """Solutions at each of ``speeds`` and finally at problem.speed_m_per_s, the first from ``guess``
     (``seed`` seeds a random guess).  With ``coarse`` (points per simulated interval) the chain is
     solved with that many points and one more solve follows on the problem's points, from the last
-    coarse solution with :func:`warm_settings`.  A ``hessian: auto`` is resolved once, for ``guess``,
+    coarse solution (:func:`mesh_stages`).  A ``hessian: auto`` is resolved once, for ``guess``,
     and kept through the chain."""
     problem = replace(problem, solver=problem.solver.for_start(guess, model.muscle_driven))
-    mesh = problem if coarse is None else replace(problem, nodes=coarse)
+    mesh, fine = mesh_stages(problem, coarse)
     chain: list[Solution] = []
     for speed in (*speeds, problem.speed_m_per_s):
         chain.append(solve_gait(model, mesh, guess=chain[-1] if chain else guess, seed=seed, speed=speed))
-    if coarse is not None:
-        chain.append(solve_gait(model, warm_settings(problem), guess=chain[-1], seed=seed))
+    if fine is not None:
+        chain.append(solve_gait(model, fine, guess=chain[-1], seed=seed))
     return chain
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional
+from typing import Optional, Union
 
 from .. import outcomes
 from ..model import Gait2D, ModelParameters, ParameterError
@@ -30,7 +30,7 @@ class GaitJob:
     problem: GaitProblem
     guess: str
     speeds: tuple
-    coarse_nodes: object  # 'auto', 'off' or a number of points (StartOptions.coarse_nodes)
+    coarse_nodes: Union[str, int]  # 'auto', 'off' or a number of points (StartOptions.coarse_nodes)
 
 
 def prepare(options: dict, subject: Optional[dict]) -> GaitJob:

@@ -269,13 +269,13 @@ class GaitOptions(Section):
                                 f"not a state or control of the {self.model.actuation}-driven model "
                                 "(gaitstudy.model.layout.state_names / control_names)")
         _check_model(self.model)  # the dataclasses' own checks, for the reference body
-        self.gait_problem()
+        problem = self.gait_problem()
         coarse = self.start.coarse_nodes
         if isinstance(coarse, int):
             if coarse >= self.problem.nodes:
                 raise RuleError(("start", "coarse_nodes"), f"must be below problem.nodes ({self.problem.nodes}), "
                                                            f"got {coarse}")
-            if "asymmetry" in self.gait_problem().terms and coarse % 2:
+            if "asymmetry" in problem.terms and coarse % 2:
                 raise RuleError(("start", "coarse_nodes"), f"must be even with an asymmetry term, got {coarse}")
         return self
 
