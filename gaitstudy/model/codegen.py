@@ -61,19 +61,3 @@ def compile_function(function: ca.Function, flags=DEFAULT_FLAGS, cache: Path | N
         gen.generate(tmp + os.sep)
         library = _build(Path(tmp) / f"{name}.c", name, cache, flags)
     return ca.external(name, str(library))
-
-
-def compile_nlp(solver: ca.Function, cache: Path | None = None, flags=DEFAULT_FLAGS) -> Path | None:
-    """Compile the NLP functions of an nlpsol (its oracle ``nlp`` and the derivative functions it
-    uses) once per distinct source and return the library path (None without a compiler).  Pass the
-    path to ``casadi.nlpsol(name, plugin, str(path), options)`` with the same options."""
-    if not compiler_available():
-        return None
-    cache = cache or cache_directory()
-    with tempfile.TemporaryDirectory(dir=cache) as tmp:
-        gen = ca.CodeGenerator("nlp.c", {"with_header": False})
-        gen.add(solver.oracle())
-        for name in solver.get_function():
-            gen.add(solver.get_function(name))
-        gen.generate(tmp + os.sep)
-        return _build(Path(tmp) / "nlp.c", f"nlp_{solver.name()}", cache, flags)

@@ -7,9 +7,10 @@ NLP parameters P (so one built solver serves every job of the same structure):
   | duration_mean, duration_sd (s)
 Constraints g: the dynamics residual at every collocation point, each row multiplied by
 ``residual_row_scale`` (so IPOPT sees O(1) numbers); the trapezoid integration defects; J_t - eps_t <= 0
-per constrained term.  IPOPT's variables are z / ``variable_scale`` (VARIABLE_SCALE).  The node
-function (dynamics + the outputs the objective needs) is one SX Function mapped over the points; the
-NLP is then expanded to SX so that CasADi builds sparse SX Jacobian and Hessian functions.
+per constrained term.  IPOPT's variables are z / ``variable_scale`` (VARIABLE_SCALE).  The point
+function (dynamics + the outputs the objective needs) is one SX Function of one point; IPOPT's gradient,
+Jacobian and Hessian are assembled from its derivative blocks mapped over the points
+(``point_blocks``).
 
 Per job (pure functions of structure, model and problem): :func:`parameter_vector` (P),
 :func:`variable_bounds` (bounds on z), :func:`constraint_bounds`; :func:`run_ipopt` solves.
@@ -25,10 +26,9 @@ import numpy as np
 
 from .. import interrupt, metabolics
 from ..model import default_parameters, layout
-from ..model.codegen import compile_nlp
 from ..model.gait2d import Gait2D
 from ..model.parameter_vector import ParameterLayout
-from . import objectives
+from . import objectives, point_blocks
 from .problem import GaitProblem
 from .solution import SIGNALS
 from .structure import MetabolicMuscles, NLPStructure, model_part, structure_of
@@ -41,6 +41,7 @@ NOMINAL_CYCLE_S = 1.14
 # the angles (0.5) or the hip height (0.2) much slower.  xdot (trapezoid derivatives) follows q, qdot.
 VARIABLE_SCALE = {"q": 1.0, "hip_y": 1.0, "qdot": 3.0, "xdot": 1.0}
 HIP_X = 0
+POINT_OUTPUT_ROWS = (4, len(layout.JOINTS), 1)  # Q at a point: GRF (BW) | joint moments | metabolic rate
 
 
 def residual_row_scale(actuation: str, step_s: float) -> np.ndarray:
@@ -153,27 +154,35 @@ class BuiltNLP:
 # ---------------------------------------------------------------------------------- building
 def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
     """Build the NLP of ``structure``; ``model`` (any model of that structure) only lends its
-    symbolic Functions and is not kept.  ``solver.compile``: the NLP functions as cached C."""
+    symbolic Functions and is not kept.  IPOPT's derivatives come from per-point blocks
+    (``point_blocks``); ``solver.compile``: those blocks as cached C."""
     if model_part(model) != structure.model_part:
         raise ValueError("build: the model does not have the structure's model part")
     start = time.perf_counter()
     s, n = structure, structure.nodes
     decision, params = decision_layout(s), parameter_layout(s)
     periodicity = Periodicity(s.muscle_driven, s.cycle == "half")
-    z = ca.MX.sym("z", decision.size)
-    P = ca.MX.sym("P", params.size)
-    par = params.unpack(P)
-    X, U, V, T = decision.unpack(z)
-    Xc, Xdc, Uc, extra = collocate(s, periodicity, X, U, V, T, par["speed"])
-    F, grf, moments, edot = _node_function(s, model).map(n)(Xc, Xdc, Uc, par["model"])
+    point = _point_function(s, model)
+    sizes = (point.size1_out(0), point.size1_out(1))
+    x, P = ca.MX.sym("x", decision.size), ca.MX.sym("P", params.size)
+    F, Q = ca.MX.sym("F", sizes[0], n), ca.MX.sym("Q", sizes[1], n)
+    objective, g, inputs, _ = _transcribe(s, periodicity, variable_scale(s) * x, P, F, Q)
+    ell = ca.Function("ell", [x, P, F, Q], [objective, g, inputs])  # IPOPT works on z / variable_scale
+    functions = point_blocks.nlp_functions(ell, point, n, params.slices()["model"], s.solver.compile)
+    # No multipliers of P: their gradient would need derivatives of the compiled point blocks.
+    options = {**s.solver.ipopt_options(), "calc_lam_p": False, "no_nlp_grad": True,
+               **{k: functions[k] for k in ("grad_f", "jac_g", "hess_lag")}}
+    solver = ca.nlpsol("gait", "ipopt", {"x": x, "p": P, "f": functions["f"](x, P),
+                                         "g": functions["g"](x, P)}, options)
 
-    terms = _terms(s, periodicity, X, U, Uc, Xc, grf, moments, edot, T, par)
-    constraints = [ca.vec(F)] + extra
-    constraints += [terms[t] - par["upper_bounds"][i] for i, t in enumerate(s.constrained)]
-    objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(s.weighted)) if s.weighted else 0
-    g = ca.vertcat(*constraints)
+    z = ca.MX.sym("z", decision.size)
+    par = params.unpack(P)
+    inputs = _transcribe(s, periodicity, z, P, F, Q)[2]
+    terms = _transcribe(s, periodicity, z, P, *point.map(n)(inputs, par["model"]))[3]
     names = list(terms)
     term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
+    X, U, V, T = decision.unpack(z)
+    Xc, Xdc, Uc, _ = collocate(s, periodicity, X, U, V, T, par["speed"])
     outputs = model.outputs.map(n)(Xc, Xdc, Uc, par["model"])
     wanted = [k for k in SIGNALS if k in model.output_names]
     signal_function = ca.Function(
@@ -181,27 +190,36 @@ def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
         [Xc[3:layout.NQ, :], Xc[layout.NQ + 3:2 * layout.NQ, :], Uc]
         + [outputs[model.output_names.index(k)] for k in wanted],
         ["z", "P"], ["joint_angles", "joint_velocities", "controls"] + wanted)
-    # Expanded to SX: its Hessian and Jacobian are far cheaper than those of the mapped MX graph.
-    oracle = ca.Function("nlp", [z, P], [objective, g]).expand()
-    zs, ps = ca.SX.sym("z", z.shape[0]), ca.SX.sym("P", P.shape[0])
-    f_sx, g_sx = oracle(variable_scale(s) * zs, ps)  # IPOPT works on z / variable_scale
-    options = s.solver.ipopt_options()
-    solver = ca.nlpsol("gait", "ipopt", {"x": zs, "p": ps, "f": f_sx, "g": g_sx}, options)
-    library = compile_nlp(solver) if s.solver.compile else None
-    if library is not None:
-        solver = ca.nlpsol("gait", "ipopt", str(library), options)
     return BuiltNLP(s, solver, term_function, signal_function, time.perf_counter() - start)
 
 
-def _node_function(s: NLPStructure, model: Gait2D) -> ca.Function:
-    """f(x, xdot, u, p) scaled by row, GRF (BW), joint moments and metabolic rate (W) at one point."""
-    x, xdot = ca.SX.sym("x", model.nx), ca.SX.sym("xdot", model.nx)
-    u, p = ca.SX.sym("u", model.nu), ca.SX.sym("p", model.np)
+def _transcribe(s: NLPStructure, periodicity: Periodicity, z, P, F, Q):
+    """(objective, g, point inputs, terms) of the NLP at ``z``, given the point outputs F (residuals,
+    unscaled) and Q (GRF, joint moments, metabolic rate) at every point (``_point_function``); the point
+    inputs are [x; xdot; u] per point (one column each)."""
+    par = parameter_layout(s).unpack(P)
+    X, U, V, T = decision_layout(s).unpack(z)
+    Xc, Xdc, Uc, extra = collocate(s, periodicity, X, U, V, T, par["speed"])
+    grf, moments, edot = ca.vertsplit(Q, list(np.cumsum((0,) + POINT_OUTPUT_ROWS)))
+    terms = _terms(s, periodicity, X, U, Uc, Xc, grf, moments, edot, T, par)
     step = NOMINAL_CYCLE_S * cycle_fraction(s.cycle) / s.nodes
-    f = model.dynamics(x, xdot, u, p) * residual_row_scale(s.actuation, step)
+    constraints = [ca.vec(F * residual_row_scale(s.actuation, step))] + extra
+    constraints += [terms[t] - par["upper_bounds"][i] for i, t in enumerate(s.constrained)]
+    objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(s.weighted)) if s.weighted else 0
+    return objective, ca.vertcat(*constraints), ca.vertcat(Xc, Xdc, Uc), terms
+
+
+def _point_function(s: NLPStructure, model: Gait2D) -> ca.Function:
+    """(y, p) -> (F, Q) at one point, y = [x; xdot; u]: the residual f(x, xdot, u, p) (unscaled) and
+    Q = [GRF (BW); joint moments (N m); metabolic rate (W)]."""
+    y, p = ca.SX.sym("y", 2 * model.nx + model.nu), ca.SX.sym("p", model.np)
+    x, xdot, u = y[:model.nx], y[model.nx:2 * model.nx], y[2 * model.nx:]
     out = model.outputs(x=x, xdot=xdot, u=u, p=p)
     edot = _metabolic_rate(s, u, out) if s.metabolic_muscles is not None else ca.SX(0)
-    return ca.Function("node", [x, xdot, u, p], [f, out["grf_bw"], out["joint_moments"], edot])
+    Q = ca.vertcat(out["grf_bw"], out["joint_moments"], edot)
+    if Q.shape[0] != sum(POINT_OUTPUT_ROWS):
+        raise ValueError(f"point outputs: {Q.shape[0]} rows, expected {POINT_OUTPUT_ROWS}")
+    return ca.Function("point", [y, p], [model.dynamics(x, xdot, u, p), Q])
 
 
 def _metabolic_rate(s: NLPStructure, u, out):

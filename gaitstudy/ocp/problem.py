@@ -87,7 +87,10 @@ class SolverSettings:
     # unregularised steps (studies/random_starts.yaml): a warm monotone start at mu_init 1e-4 stalls there
     # at mu 1e-4 with the dual infeasibility near 1 (Umberger, W_reg 0, epsilon 0.003: 0 of 7 chains).
     mu_strategy: Optional[str] = None
-    compile: bool = False       # generate C for the NLP functions and cache the library (slow to build)
+    # The NLP's per-point derivative blocks as C, compiled once per machine and cached (ocp.point_blocks;
+    # without a C compiler, the virtual machine).  Measured at 60 points: Hessian 7.3 -> 2.7 ms a call,
+    # the Jacobian 3.3 -> 1.3 ms; the first compile of a model's blocks takes about 5 s.
+    compile: bool = False
 
     def for_start(self, guess, muscle_driven: bool) -> "SolverSettings":
         """The settings for a solve (or a speed continuation) that starts from ``guess`` (a guess kind

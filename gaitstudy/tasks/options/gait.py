@@ -211,7 +211,7 @@ class SolverOptions(_Part):
                                          description="IPOPT bound_frac, in (0, 0.5]; null: IPOPT's default 0.01")
     mu_strategy: Optional[Literal["monotone", "adaptive"]] = Field(
         _SOLVER.mu_strategy, description="IPOPT mu_strategy, monotone | adaptive; null: IPOPT's default monotone")
-    compile: Flag = Field(_SOLVER.compile, description="compile the NLP functions to C (cached)")
+    compile: Flag = Field(_SOLVER.compile, description="compile the NLP's per-point derivative blocks to C (cached per machine)")
 
 
 class StartOptions(Section):

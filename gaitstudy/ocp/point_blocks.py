@@ -1,0 +1,121 @@
+"""The NLP's derivatives assembled from per-point derivative blocks (chain rule), instead of the AD of
+the whole expanded NLP.
+
+The gait NLP is cheap except at its collocation points.  On IPOPT's variables x and parameters P:
+
+  y_i = Y_i(x, P)            the inputs of point i (state, state derivative, control), cheap
+  (F_i, Q_i) = point(y_i, p) the model at point i (p: the model block of P), the expensive part
+  f = ell_f(x, P, F, Q),  g = ell_g(x, P, F, Q)     the objective and the constraints, cheap
+
+so with B = blockdiag(dQ_i/dy_i) dY/dx and the Lagrangian ell = lam_f f + lam_g' g:
+
+  grad f   = df/dx + (dY/dx)' [ (dF_i/dy_i)' df/dF_i + (dQ_i/dy_i)' df/dQ_i ]_i
+  jac g    = dg/dx + dg/dF blockdiag(dF_i/dy_i) dY/dx + dg/dQ blockdiag(dQ_i/dy_i) dY/dx
+  hess ell = ell_xx + ell_xQ B + (ell_xQ B)' + B' ell_QQ B
+             + (dY/dx)' blockdiag(d2(mu_i' (F_i, Q_i))/dy_i2) dY/dx + sum_j nu_j d2Y_j/dx2
+
+with mu_i = d ell/d(F_i, Q_i) and nu_i = (d(F_i, Q_i)/dy_i)' mu_i.  ell is linear in F (the residual
+rows only scale it), so ell_xF, ell_FF and ell_FQ vanish.  The four point Functions (values, Jacobian,
+vector-Jacobian product, Hessian of mu' (F, Q)) are built once for one point and mapped over the
+points; with ``compile`` they are C, compiled once per machine (``model.codegen``: cached by source).
+Measured at 60 points (``gaitstudy bench gait``): the NLP's first build 3.5 s -> 0.2 s, and the
+compiled blocks evaluate the Hessian in 2.7 ms instead of 7.3 ms.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from ..model.codegen import compile_function
+
+
+def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Function]:
+    """From ``point(y, p) -> (F, Q)``: ``value(y, p) -> (F, Q)``, ``value_q(y, p) -> Q``,
+    ``jacobian(y, p) -> (dF/dy, dQ/dy)``, ``vjp_q(y, p, mu_Q) -> (dQ/dy)' mu_Q`` and
+    ``hessian(y, p, mu_F, mu_Q) -> (d2 w/dy2, dw/dy, dQ/dy)`` with w = mu_F' F + mu_Q' Q (SX; C with
+    ``compile``)."""
+    y, p = ca.SX.sym("y", point.size1_in(0)), ca.SX.sym("p", point.size1_in(1))
+    F, Q = point(y, p)
+    mu_f, mu_q = ca.SX.sym("mu_F", F.shape[0]), ca.SX.sym("mu_Q", Q.shape[0])
+    weighted_h, weighted_g = ca.hessian(ca.dot(mu_f, F) + ca.dot(mu_q, Q), y)
+    functions = {
+        "value": ca.Function("point_value", [y, p], [F, Q]),
+        "value_q": ca.Function("point_value_q", [y, p], [Q]),
+        "jacobian": ca.Function("point_jacobian", [y, p], [ca.jacobian(F, y), ca.jacobian(Q, y)]),
+        "vjp_q": ca.Function("point_vjp_q", [y, p, mu_q], [ca.gradient(ca.dot(mu_q, Q), y)]),
+        "hessian": ca.Function("point_hessian", [y, p, mu_f, mu_q],
+                               [weighted_h, weighted_g, ca.jacobian(Q, y)]),
+    }
+    if compile:
+        functions = {k: compile_function(f) for k, f in functions.items()}
+    return functions
+
+
+def _block_diagonal(mapped, block_columns: int):
+    """blockdiag of the blocks of a mapped Function's output (its horzcat over the points)."""
+    return ca.diagcat(*ca.horzsplit(mapped, block_columns))
+
+
+def nlp_functions(ell: ca.Function, point: ca.Function, nodes: int, model_slice: slice,
+                  compile: bool = False) -> dict[str, ca.Function]:
+    """The NLP functions IPOPT calls, from ``ell(x, P, F, Q) -> (f, g, Y)`` (F: n_F x nodes, Q: n_Q x
+    nodes, Y: n_y x nodes, the point inputs) and ``point(y, p) -> (F, Q)`` (module docstring):
+    ``f(x, p)``, ``g(x, p)``, ``grad_f(x, p) -> (f, grad_f_x)``, ``jac_g(x, p) -> (g, jac_g_x)`` and
+    ``hess_lag(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``, with p = P."""
+    n = nodes
+    blocks = point_derivatives(point, compile)
+    n_f, n_q = point.size1_out(0), point.size1_out(1)
+    ell = ell.expand()
+    xs, ps = ca.SX.sym("x", ell.size1_in(0)), ca.SX.sym("P", ell.size1_in(1))
+    fs, qs = ca.SX.sym("F", n_f * n), ca.SX.sym("Q", n_q * n)
+    f, g, Y = ell(xs, ps, ca.reshape(fs, n_f, n), ca.reshape(qs, n_q, n))
+    Y = ca.vec(Y)
+    lam_f, lam_g, nu = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.shape[0]), ca.SX.sym("nu", Y.shape[0])
+    lagrangian = lam_f * f + ca.dot(lam_g, g)
+    xq = ca.vertcat(xs, qs)
+    hess_xq, grad_xq = ca.hessian(lagrangian, xq)
+    nx_ = xs.shape[0]
+    parts = {
+        "f": ca.Function("f_parts", [xs, ps, qs], [f, ca.jacobian(f, xs), ca.jacobian(f, qs)]),
+        "g": ca.Function("g_parts", [xs, ps, fs, qs],
+                         [g, ca.jacobian(g, xs), ca.jacobian(g, fs), ca.jacobian(g, qs)]),
+        "lagrangian": ca.Function("lagrangian_parts", [xs, ps, qs, lam_f, lam_g],
+                                  [hess_xq[:nx_, :nx_], hess_xq[:nx_, nx_:], hess_xq[nx_:, nx_:],
+                                   ca.gradient(lagrangian, fs), grad_xq[nx_:]]),
+        "inputs": ca.Function("point_inputs", [xs, ps], [Y, ca.jacobian(Y, xs)]),
+        "inputs_hessian": ca.Function("point_inputs_hessian", [xs, ps, nu], [ca.hessian(ca.dot(nu, Y), xs)[0]]),
+    }
+    if ca.depends_on(ca.jacobian(g, fs), fs) or ca.depends_on(f, fs):
+        raise ValueError("nlp_functions: the constraints must be linear in F and the objective free of F")
+
+    x, P = ca.MX.sym("x", nx_), ca.MX.sym("p", ps.shape[0])
+    lf, lg = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
+    p_model = P[model_slice]
+    y_vec, dY = parts["inputs"](x, P)
+    y = ca.reshape(y_vec, -1, n)
+    F, Q = (ca.vec(v) for v in blocks["value"].map(n)(y, p_model))
+    Q_only = ca.vec(blocks["value_q"].map(n)(y, p_model))
+
+    def chained(jacobian):
+        return ca.mtimes(_block_diagonal(jacobian, y.shape[0]), dY)
+
+    f_val, df_dx, df_dq = parts["f"](x, P, Q_only)
+    gradient = df_dx.T + ca.mtimes(dY.T, ca.vec(blocks["vjp_q"].map(n)(y, p_model, ca.reshape(df_dq.T, n_q, n))))
+    g_val, dg_dx, dg_df, dg_dq = parts["g"](x, P, F, Q)
+    jac_f, jac_q = blocks["jacobian"].map(n)(y, p_model)
+    jacobian = dg_dx + ca.mtimes(dg_df, chained(jac_f)) + ca.mtimes(dg_dq, chained(jac_q))
+    h_xx, h_xq, h_qq, mu_f, mu_q = parts["lagrangian"](x, P, Q_only, lf, lg)
+    points, nu, jac_q = blocks["hessian"].map(n)(y, p_model, ca.reshape(mu_f, n_f, n), ca.reshape(mu_q, n_q, n))
+    B = chained(jac_q)
+    cross = ca.mtimes(h_xq, B)
+    hessian = (h_xx + cross + cross.T + ca.mtimes(B.T, ca.mtimes(h_qq, B))
+               + ca.mtimes(dY.T, ca.mtimes(_block_diagonal(points, y.shape[0]), dY))
+               + parts["inputs_hessian"](x, P, ca.vec(nu)))
+    return {
+        "f": ca.Function("nlp_f", [x, P], [f_val], ["x", "p"], ["f"]),
+        "g": ca.Function("nlp_g", [x, P], [g_val], ["x", "p"], ["g"]),
+        "grad_f": ca.Function("nlp_grad_f", [x, P], [f_val, gradient], ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [x, P], [g_val, jacobian], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [x, P, lf, lg], [ca.triu(hessian)],
+                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
+    }

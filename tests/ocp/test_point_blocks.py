@@ -1,0 +1,110 @@
+"""IPOPT's derivative functions assembled from per-point blocks (ocp.point_blocks) against CasADi's AD of
+the whole expanded NLP, on every transcription and term, and compiled against the virtual machine."""
+
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from gaitstudy.model import Gait2D, ProsthesisParameters, default_parameters
+from gaitstudy.model.codegen import compiler_available
+from gaitstudy.ocp import nlp as nlp_module
+from gaitstudy.ocp.nlp import build, parameter_vector, variable_scale
+from gaitstudy.ocp.problem import GaitProblem, SolverSettings
+from gaitstudy.ocp.solve import make_guess
+from gaitstudy.ocp.structure import structure_of
+from gaitstudy.ocp.transcription import Periodicity
+
+NODES = 8
+CASES = {
+    "backward_euler, tracking + effort": (GaitProblem(nodes=NODES), "muscles"),
+    "midpoint, half cycle, regularisation": (
+        GaitProblem(nodes=NODES, scheme="midpoint", cycle="half",
+                    weights={"tracking": 1.0, "effort": 10.0, "regularisation": 1e-3}), "muscles"),
+    "trapezoid, fixed duration": (GaitProblem(nodes=NODES, scheme="trapezoid", duration_s=1.1), "muscles"),
+    "asymmetry, prosthesis": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "asymmetry": 0.01}), "prosthesis"),
+    "metabolic weighted and constrained effort": (
+        GaitProblem(nodes=NODES, weights={"tracking": 1.0, "metabolic": 0.1}, upper_bounds={"effort": 0.05},
+                    metabolic_model="bhargava"), "muscles"),
+    "torque-driven": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "effort": 0.001}), "torques"),
+}
+
+
+def _model(kind: str) -> Gait2D:
+    if kind == "prosthesis":
+        return Gait2D(default_parameters(prosthesis=ProsthesisParameters(side="right")))
+    return Gait2D(default_parameters(actuation=kind))
+
+
+def _expanded_reference(built, model, problem):
+    """grad f, jac g and the Lagrangian Hessian by CasADi's AD of the whole NLP expanded to SX."""
+    s, n = built.structure, problem.nodes
+    per = Periodicity(s.muscle_driven, s.cycle == "half")
+    x, P = ca.MX.sym("x", built.decision.size), ca.MX.sym("P", built.params.size)
+    point = nlp_module._point_function(s, model)
+    z = variable_scale(s) * x
+    dummy = ca.MX.sym("F", point.size1_out(0), n), ca.MX.sym("Q", point.size1_out(1), n)
+    inputs = nlp_module._transcribe(s, per, z, P, *dummy)[2]
+    F, Q = point.map(n)(inputs, built.params.unpack(P)["model"])
+    f, g = nlp_module._transcribe(s, per, z, P, F, Q)[:2]
+    oracle = ca.Function("oracle", [x, P], [f, g]).expand()
+    xs, ps = ca.SX.sym("x", x.shape[0]), ca.SX.sym("P", P.shape[0])
+    fs, gs = oracle(xs, ps)
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", gs.shape[0])
+    hess = ca.triu(ca.hessian(lam_f * fs + ca.dot(lam_g, gs), xs)[0])
+    return ca.Function("reference", [xs, ps, lam_f, lam_g], [fs, ca.gradient(fs, xs), gs, ca.jacobian(gs, xs), hess])
+
+
+def _point(built, model, problem, seed=0):
+    """A perturbed Winter guess (scaled variables), P and random multipliers."""
+    rng = np.random.default_rng(seed)
+    guess = make_guess(model, problem, "winter")
+    V = np.zeros_like(guess.X) if built.decision.has_derivatives else None
+    x = built.decision.pack(guess.X, guess.U, V, guess.T) / variable_scale(built.structure)
+    x = x * (1 + 0.02 * rng.standard_normal(x.size)) + 0.01 * rng.standard_normal(x.size)
+    return x, parameter_vector(built, model, problem), 0.7, rng.standard_normal(built.n_constraints)
+
+
+def _assert_close(a, b, what):
+    a, b = ca.DM(a).full(), ca.DM(b).full()
+    scale = max(1.0, np.abs(b).max())
+    assert np.abs(a - b).max() <= 1e-10 * scale, f"{what}: max |diff| {np.abs(a - b).max():.3g} (scale {scale:.3g})"
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_assembled_derivatives_equal_the_ad_of_the_expanded_nlp(case):
+    problem, kind = CASES[case]
+    model = _model(kind)
+    built = build(structure_of(model, problem), model)
+    x, P, lam_f, lam_g = _point(built, model, problem)
+    f, grad, g, jac, hess = _expanded_reference(built, model, problem)(x, P, lam_f, lam_g)
+    solver = built.solver
+    got_f, got_grad = solver.get_function("nlp_grad_f")(x, P)
+    got_g, got_jac = solver.get_function("nlp_jac_g")(x, P)
+    got_hess = solver.get_function("nlp_hess_l")(x, P, lam_f, lam_g)
+    _assert_close(solver.get_function("nlp_f")(x, P), f, "f")
+    _assert_close(got_f, f, "f of grad_f")
+    _assert_close(got_grad, grad, "grad f")
+    _assert_close(solver.get_function("nlp_g")(x, P), g, "g")
+    _assert_close(got_g, g, "g of jac_g")
+    _assert_close(got_jac, jac, "jac g")
+    _assert_close(got_hess, hess, "Lagrangian Hessian")
+    assert np.abs(ca.DM(hess).full()).max() > 0 and np.abs(ca.DM(jac).full()).max() > 0
+
+
+@pytest.mark.skipif(not compiler_available(), reason="no C compiler")
+def test_compiled_blocks_give_the_virtual_machine_values(tmp_path, monkeypatch):
+    monkeypatch.setenv("GAITSTUDY_CACHE", str(tmp_path))
+    problem, kind = CASES["metabolic weighted and constrained effort"]
+    model = _model(kind)
+    plain = build(structure_of(model, problem), model)
+    compiled_problem = replace(problem, solver=SolverSettings(compile=True))
+    compiled = build(structure_of(model, compiled_problem), model)
+    assert list((tmp_path / "codegen").glob("point_hessian_*.so"))
+    x, P, lam_f, lam_g = _point(plain, model, problem, seed=1)
+    for name, args in (("nlp_grad_f", (x, P)), ("nlp_jac_g", (x, P)), ("nlp_hess_l", (x, P, lam_f, lam_g))):
+        want = plain.solver.get_function(name)(*args)
+        got = compiled.solver.get_function(name)(*args)
+        for a, b in zip(got if isinstance(got, (list, tuple)) else [got], want if isinstance(want, (list, tuple)) else [want]):
+            _assert_close(a, b, name)
