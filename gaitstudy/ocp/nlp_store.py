@@ -7,14 +7,14 @@
 A file is written to a temporary name and renamed into place (atomic), while holding an advisory
 lock (``<file>.lock``), so two workers needing the same structure at once build it once: the second
 waits and loads.  A file that cannot be read is rebuilt; a cache that cannot be written is skipped.
-NLPs with ``solver.compile`` are not stored here (their C library is cached by ``codegen``).
+A stored NLP with compiled point blocks (``solver.compile``) refers to their C libraries in the
+``codegen`` cache.
 
 Opt-in: only with ``GAITSTUDY_NLP_STORE=1`` in the environment; otherwise every process builds its
-own.  Measured (60 points, casadi 3.8.2, this 2-core machine): limited-memory build 2.3-2.5 s, load
-1.9 s, file 120 MB; exact Hessian build 6.0-7.6 s, load 3.8 s, file 245 MB.  Loading costs about
-1.5 us per SX instruction, so it saves little time for a lot of disk (the test suite and the
-regression runs wrote 2.3 GB); the store pays off once the per-node derivative blocks are compiled
-once and mapped, which makes the serialised NLP ~60 times smaller.
+own.  Since the derivatives are assembled from per-point blocks (``point_blocks``), a build is cheap
+and the store saves little.  Measured (60 points, exact Hessian, casadi 3.8.2, this 2-core machine):
+build 0.4-0.6 s once the blocks' C libraries are cached (3.5-4 s when the whole NLP was expanded and
+differentiated), load 0.2 s, file 21-24 MB (245 MB before).
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def built_nlp(model: Gait2D, problem: GaitProblem) -> BuiltNLP:
     """The built NLP of the structure of (model, problem): from this process, the disk (when the
     store is enabled), or built."""
     structure = structure_of(model, problem)
-    stored = store_enabled() and not structure.solver.compile
+    stored = store_enabled()
     return _BUILT.get(structure.digest,
                       lambda: load_or_build(structure, model) if stored else build(structure, model))
 
