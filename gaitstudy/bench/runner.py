@@ -9,8 +9,9 @@ Two studies, each run with 1 and 2 workers from an empty folder (every job solve
                    critical path is the longest guess chain of job times in the serial run
   overhead per job = (T_1 - sum of job times) / jobs     (serial run: start-up and imports,
                    expansion, guess transfer, result writing)
-Builds are shared through the disk store (gaitstudy.ocp.nlp_store; each run here starts from an
-empty temporary cache), so the second worker loads what the first built.
+Builds are shared through the disk store (gaitstudy.ocp.nlp_store), so the second worker loads what
+the first built.  Each timed run starts with an empty store; the C libraries of the point blocks
+(compiled once per machine, ocp.point_blocks) are compiled by an untimed run of each study first.
 
   physical bound   = t_alone / t_together: one solve (the independent study's first job) in one
                    process alone, against two identical solves started at once in two processes
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -70,7 +72,9 @@ def smoke_study() -> Path:
 
 
 def _environment(cache: str) -> dict:
-    return {**os.environ, "GAITSTUDY_CACHE": cache, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    """One BLAS thread, the cache ``cache`` and the disk store of built NLPs on (module docstring)."""
+    return {**os.environ, "GAITSTUDY_CACHE": cache, "GAITSTUDY_NLP_STORE": "1", "OMP_NUM_THREADS": "1",
+            "OPENBLAS_NUM_THREADS": "1"}
 
 
 def _solve_times(copies: int, cache: str) -> list[float]:
@@ -93,14 +97,15 @@ def physical_bound() -> dict:
             "solve together s": t, "bound": a / t}
 
 
-def _timed_run(study: Path, workers: int) -> dict:
-    """``gaitstudy run`` in a fresh process (no NLP built yet: an empty cache; workers started by
-    the run)."""
+def _timed_run(study: Path, workers: int, cache: Path) -> dict:
+    """``gaitstudy run`` in a fresh process (no NLP built yet: an empty store in ``cache``; workers
+    started by the run)."""
+    shutil.rmtree(cache / "nlp", ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as out:
         command = [sys.executable, "-c", "from gaitstudy.cli import app; app()", "run", str(study),
                    "--out", out, "--jobs", str(workers)]
         start = time.perf_counter()
-        subprocess.run(command, check=False, capture_output=True, env=_environment(str(Path(out) / "cache")))
+        subprocess.run(command, check=False, capture_output=True, env=_environment(str(cache)))
         wall = time.perf_counter() - start
         plan = load_plan(study, out)
         summaries = [json.loads((plan.root / "jobs" / j.id / "summary.json").read_text()) for j in plan.jobs]
@@ -113,8 +118,9 @@ def _timed_run(study: Path, workers: int) -> dict:
             "sum of job times s": sum(times.values()), "critical path s": max(path.values())}
 
 
-def _study_rows(study: Path) -> list[dict]:
-    rows = [_timed_run(study, 1), _timed_run(study, 2)]
+def _study_rows(study: Path, cache: Path) -> list[dict]:
+    _timed_run(study, 2, cache)  # compiles the point blocks into ``cache``
+    rows = [_timed_run(study, 1, cache), _timed_run(study, 2, cache)]
     serial = rows[0]
     for row in rows:
         row["efficiency"] = serial["wall s"] / (row["workers"] * row["wall s"])
@@ -128,4 +134,5 @@ def run() -> list[dict]:
     with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as folder:
         independent = Path(folder) / "independent.yaml"
         independent.write_text(INDEPENDENT)
-        return _study_rows(smoke_study()) + _study_rows(independent) + [physical_bound()]
+        cache = Path(folder) / "cache"
+        return _study_rows(smoke_study(), cache) + _study_rows(independent, cache) + [physical_bound()]
