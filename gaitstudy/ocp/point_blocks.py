@@ -5,21 +5,21 @@ The gait NLP is cheap except at its collocation points.  On IPOPT's variables x 
 
   y_i = Y_i(x, P)            the inputs of point i (state, state derivative, control), cheap
   (F_i, Q_i) = point(y_i, p) the model at point i (p: the model block of P), the expensive part
-  f = ell_f(x, P, F, Q),  g = ell_g(x, P, F, Q)     the objective and the constraints, cheap
+  f = ell_f(x, P, Q),  g = ell_g(x, P, F, Q)     the objective and the constraints, cheap
 
 so with B = blockdiag(dQ_i/dy_i) dY/dx and the Lagrangian ell = lam_f f + lam_g' g:
 
-  grad f   = df/dx + (dY/dx)' [ (dF_i/dy_i)' df/dF_i + (dQ_i/dy_i)' df/dQ_i ]_i
+  grad f   = df/dx + (dY/dx)' [ (dQ_i/dy_i)' df/dQ_i ]_i
   jac g    = dg/dx + dg/dF blockdiag(dF_i/dy_i) dY/dx + dg/dQ blockdiag(dQ_i/dy_i) dY/dx
   hess ell = ell_xx + ell_xQ B + (ell_xQ B)' + B' ell_QQ B
              + (dY/dx)' blockdiag(d2(mu_i' (F_i, Q_i))/dy_i2) dY/dx + sum_j nu_j d2Y_j/dx2
 
 with mu_i = d ell/d(F_i, Q_i) and nu_i = (d(F_i, Q_i)/dy_i)' mu_i.  ell is linear in F (the residual
-rows only scale it), so ell_xF, ell_FF and ell_FQ vanish.  The four point Functions (values, Jacobian,
-vector-Jacobian product, Hessian of mu' (F, Q)) are built once for one point and mapped over the
-points; with ``compile`` they are C, compiled once per machine (``model.codegen``: cached by source).
-Measured at 60 points (``gaitstudy bench gait``): the NLP's first build 3.5 s -> 0.2 s, and the
-compiled blocks evaluate the Hessian in 2.7 ms instead of 7.3 ms.
+rows only scale it), so ell_xF, ell_FF and ell_FQ vanish.  The point Functions
+(:func:`point_derivatives`) are built once for one point and mapped over the points; with ``compile``
+they are C, compiled once per machine (``model.codegen``: cached by source).  Measured at 60 points
+(exact Hessian, one core): the NLP's build 3.5-3.8 s -> 0.4 s; a Hessian call 7.3 ms before, 8.4 ms
+from the blocks in the virtual machine, 2.7 ms compiled; a Jacobian call 3.3, 3.4 and 1.3 ms.
 """
 
 from __future__ import annotations
