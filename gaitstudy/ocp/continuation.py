@@ -29,7 +29,12 @@ from .transcription import cycle_fraction
 # -> 0.3991; TTA1 with an asymmetry term (weight 0.001) 182 -> 13 s, 0.8204 -> 0.8188.  Not without
 # tracking (effort 10 + regularisation 1e-4: 90 -> 7 s, but to 0.800 against 0.149; 20 and 30 coarse
 # points 0.246, 0.463), for the torque-driven model (60 -> 13 s, but to a higher optimum, 1.80 against
-# 1.48) or random starts.
+# 1.48) or random starts.  With the compiled point blocks (ocp.point_blocks; ``gaitstudy bench gait``):
+# from Winter's data 390 -> 309 iterations, 13.3-14.5 -> 2.6-2.7 s; the chain 857 -> 506, 26.9-27.7 ->
+# 4.8-5.3 s.  The iteration counts of cold starts move by up to a factor of 3 with rounding-level changes
+# of the derivatives (two at a time, coarse first: TTA1 1237 -> 1390 iterations, 15 s; with asymmetry
+# 734 -> 2049, 45 s; metabolic 896 -> 570, 6.7 s; the small subject 346 -> 406, 2.5 s; the half cycle
+# 550 -> 518, 3.3 s, direct 590, 8.6 s), so each figure above is one sample.
 COARSE_POINTS_PER_CYCLE = 10
 COARSE_RATIO = 3
 COARSE_STARTS = ("standing", "winter")
