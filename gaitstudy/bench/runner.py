@@ -17,6 +17,10 @@ the first built.  Each timed run starts with an empty store; the C libraries of 
                    process alone, against two identical solves started at once in two processes
                    (median of REPEATS); two IPOPT processes on two cores slow each other (shared
                    caches and memory bandwidth), so no schedule beats this efficiency.
+  start-up bound   = T_1 / (n (F + (T_1 - F) / n)) for the independent study: F is the part of a run
+                   that workers cannot share, the parent's start-up and planning (``gaitstudy run
+                   --dry-run``) plus a worker's start (process, imports of the gait task, its first
+                   NLP from the store), measured in a fresh process (median of REPEATS).
 """
 
 from __future__ import annotations
@@ -63,6 +67,21 @@ print(time.perf_counter() - start)
 """
 
 
+WORKER_START = """\
+import time
+from gaitstudy.runner.backends import LocalBackend
+def setup():
+    from gaitstudy.model import Gait2D, default_parameters
+    from gaitstudy.ocp.nlp_store import built_nlp
+    from gaitstudy.ocp.problem import GaitProblem, SolverSettings
+    built_nlp(Gait2D(default_parameters(1.78, 75.0)),
+              GaitProblem(nodes=24, solver=SolverSettings(tol=1e-3, constraint_tol=1e-3, max_iter=1500)))
+start = time.perf_counter()
+LocalBackend(2).submit(setup).result()
+print(time.perf_counter() - start)
+"""
+
+
 def smoke_study() -> Path:
     """studies/smoke.yaml of the source tree."""
     path = Path(str(resources.files("gaitstudy"))).parent / "studies" / "smoke.yaml"
@@ -95,6 +114,24 @@ def physical_bound() -> dict:
     a, t = statistics.median(alone), statistics.median(together)
     return {"study": "physical bound (2 identical solves at once)", "workers": 2, "solve alone s": a,
             "solve together s": t, "bound": a / t}
+
+
+def startup_bound(study: Path, serial_wall_s: float, cache: Path) -> dict:
+    """The start-up bound of ``study`` (module docstring), its NLP already in the store at ``cache``."""
+    env = _environment(str(cache))
+    parent, worker = [], []
+    with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as out:
+        for _ in range(REPEATS):
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-c", "from gaitstudy.cli import app; app()", "run", str(study),
+                            "--out", out, "--dry-run"], check=True, capture_output=True, env=env)
+            parent.append(time.perf_counter() - start)
+            worker.append(float(subprocess.run([sys.executable, "-c", WORKER_START], check=True, env=env,
+                                               capture_output=True, text=True).stdout.split()[-1]))
+    fixed = statistics.median(parent) + statistics.median(worker)
+    return {"study": "start-up bound (independent)", "workers": 2, "parent start s": statistics.median(parent),
+            "worker start s": statistics.median(worker),
+            "bound": serial_wall_s / (2 * (fixed + (serial_wall_s - fixed) / 2))}
 
 
 def _timed_run(study: Path, workers: int, cache: Path) -> dict:
@@ -135,4 +172,6 @@ def run() -> list[dict]:
         independent = Path(folder) / "independent.yaml"
         independent.write_text(INDEPENDENT)
         cache = Path(folder) / "cache"
-        return _study_rows(smoke_study(), cache) + _study_rows(independent, cache) + [physical_bound()]
+        rows = _study_rows(smoke_study(), cache) + _study_rows(independent, cache)
+        startup = startup_bound(independent, rows[-2]["wall s"], cache)
+        return rows + [startup, physical_bound()]
