@@ -24,6 +24,8 @@ from the blocks in the virtual machine, 2.7 ms compiled; a Jacobian call 3.3, 3.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import casadi as ca
 
 from ..model.codegen import compile_function
@@ -46,8 +48,9 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         "hessian": ca.Function("point_hessian", [y, p, mu_f, mu_q],
                                [weighted_h, weighted_g, ca.jacobian(Q, y)]),
     }
-    if compile:
-        functions = {k: compile_function(f) for k, f in functions.items()}
+    if compile:  # gcc runs in parallel: the Hessian's 4-5 s beside the other four (measured: 6.2 -> 4.7 s)
+        with ThreadPoolExecutor(max_workers=len(functions)) as pool:
+            functions = dict(zip(functions, pool.map(compile_function, functions.values())))
     return functions
 
 
