@@ -89,7 +89,7 @@ class SolverSettings:
     mu_strategy: Optional[str] = None
     # The NLP's per-point derivative blocks as C, compiled once per machine and cached (ocp.point_blocks;
     # without a C compiler, the virtual machine).  Measured at 60 points: Hessian 7.3 -> 2.7 ms a call,
-    # the Jacobian 3.3 -> 1.3 ms; the first compile of a model's blocks takes about 10 s (gcc -O1).
+    # the Jacobian 3.3 -> 1.3 ms; the first compile of a model's blocks takes about 5 s (gcc -O1).
     compile: bool = True
 
     def for_start(self, guess, muscle_driven: bool) -> "SolverSettings":
