@@ -24,6 +24,8 @@ from the blocks in the virtual machine, 2.7 ms compiled; a Jacobian call 3.3, 3.
 
 from __future__ import annotations
 
+import subprocess
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 
 import casadi as ca
@@ -35,7 +37,7 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
     """From ``point(y, p) -> (F, Q)``: ``value(y, p) -> (F, Q)``, ``value_q(y, p) -> Q``,
     ``jacobian(y, p) -> (dF/dy, dQ/dy)``, ``vjp_q(y, p, mu_Q) -> (dQ/dy)' mu_Q`` and
     ``hessian(y, p, mu_F, mu_Q) -> (d2 w/dy2, dw/dy, dQ/dy)`` with w = mu_F' F + mu_Q' Q (SX; C with
-    ``compile``)."""
+    ``compile``, unless the cache cannot be written or the compiler fails: then SX, with a warning)."""
     y, p = ca.SX.sym("y", point.size1_in(0)), ca.SX.sym("p", point.size1_in(1))
     F, Q = point(y, p)
     mu_f, mu_q = ca.SX.sym("mu_F", F.shape[0]), ca.SX.sym("mu_Q", Q.shape[0])
@@ -48,10 +50,14 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         "hessian": ca.Function("point_hessian", [y, p, mu_f, mu_q],
                                [weighted_h, weighted_g, ca.jacobian(Q, y)]),
     }
-    if compile:  # gcc runs in parallel: the Hessian's 4-5 s beside the other four (measured: 6.2 -> 4.7 s)
+    if not compile:
+        return functions
+    try:  # gcc runs in parallel: the Hessian's 4-5 s beside the other four (measured: 6.2 -> 4.7 s)
         with ThreadPoolExecutor(max_workers=len(functions)) as pool:
-            functions = dict(zip(functions, pool.map(compile_function, functions.values())))
-    return functions
+            return dict(zip(functions, pool.map(compile_function, functions.values())))
+    except (OSError, subprocess.CalledProcessError) as exc:  # no writable cache, or the compiler failed
+        warnings.warn(f"point blocks not compiled ({exc}); they run in CasADi's virtual machine")
+        return functions
 
 
 def _block_diagonal(mapped, block_columns: int):

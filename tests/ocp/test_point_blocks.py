@@ -17,17 +17,19 @@ from gaitstudy.ocp.structure import structure_of
 from gaitstudy.ocp.transcription import Periodicity
 
 NODES = 8
+VM = SolverSettings(compile=False)  # the blocks in CasADi's virtual machine (no compiler needed)
 CASES = {
-    "backward_euler, tracking + effort": (GaitProblem(nodes=NODES), "muscles"),
+    "backward_euler, tracking + effort": (GaitProblem(nodes=NODES, solver=VM), "muscles"),
     "midpoint, half cycle, regularisation": (
-        GaitProblem(nodes=NODES, scheme="midpoint", cycle="half",
+        GaitProblem(nodes=NODES, scheme="midpoint", cycle="half", solver=VM,
                     weights={"tracking": 1.0, "effort": 10.0, "regularisation": 1e-3}), "muscles"),
-    "trapezoid, fixed duration": (GaitProblem(nodes=NODES, scheme="trapezoid", duration_s=1.1), "muscles"),
-    "asymmetry, prosthesis": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "asymmetry": 0.01}), "prosthesis"),
+    "trapezoid, fixed duration": (GaitProblem(nodes=NODES, scheme="trapezoid", duration_s=1.1, solver=VM), "muscles"),
+    "asymmetry, prosthesis": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "asymmetry": 0.01}, solver=VM),
+                              "prosthesis"),
     "metabolic weighted and constrained effort": (
         GaitProblem(nodes=NODES, weights={"tracking": 1.0, "metabolic": 0.1}, upper_bounds={"effort": 0.05},
-                    metabolic_model="bhargava"), "muscles"),
-    "torque-driven": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "effort": 0.001}), "torques"),
+                    metabolic_model="bhargava", solver=VM), "muscles"),
+    "torque-driven": (GaitProblem(nodes=NODES, weights={"tracking": 1.0, "effort": 0.001}, solver=VM), "torques"),
 }
 
 
@@ -102,9 +104,25 @@ def test_compiled_blocks_give_the_virtual_machine_values(tmp_path, monkeypatch):
     compiled_problem = replace(problem, solver=SolverSettings(compile=True))
     compiled = build(structure_of(model, compiled_problem), model)
     assert list((tmp_path / "codegen").glob("point_hessian_*.so"))
-    x, P, lam_f, lam_g = _point(plain, model, problem, seed=1)
+    _assert_same_functions(compiled, plain, *_point(plain, model, problem, seed=1))
+
+
+def _assert_same_functions(built, reference, x, P, lam_f, lam_g):
     for name, args in (("nlp_grad_f", (x, P)), ("nlp_jac_g", (x, P)), ("nlp_hess_l", (x, P, lam_f, lam_g))):
-        want = plain.solver.get_function(name)(*args)
-        got = compiled.solver.get_function(name)(*args)
+        got = built.solver.get_function(name)(*args)
+        want = reference.solver.get_function(name)(*args)
         for a, b in zip(got if isinstance(got, (list, tuple)) else [got], want if isinstance(want, (list, tuple)) else [want]):
             _assert_close(a, b, name)
+
+
+def test_an_unwritable_cache_leaves_the_blocks_uncompiled_with_a_warning(tmp_path, monkeypatch):
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("")
+    monkeypatch.setenv("GAITSTUDY_CACHE", str(blocker))
+    problem, kind = CASES["backward_euler, tracking + effort"]
+    model = _model(kind)
+    compiled_problem = replace(problem, solver=SolverSettings(compile=True))
+    with pytest.warns(UserWarning, match="virtual machine"):
+        built = build(structure_of(model, compiled_problem), model)
+    plain = build(structure_of(model, problem), model)
+    _assert_same_functions(built, plain, *_point(plain, model, problem))
