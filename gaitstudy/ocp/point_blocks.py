@@ -79,25 +79,24 @@ def nlp_functions(ell: ca.Function, point: ca.Function, nodes: int, model_slice:
     fs, qs = ca.SX.sym("F", n_f * n), ca.SX.sym("Q", n_q * n)
     f, g, Y = ell(xs, ps, ca.reshape(fs, n_f, n), ca.reshape(qs, n_q, n))
     Y = ca.vec(Y)
+    if ca.depends_on(ca.jacobian(g, fs), fs) or ca.depends_on(f, fs):
+        raise ValueError("nlp_functions: the constraints must be linear in F and the objective free of F")
     lam_f, lam_g, nu = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.shape[0]), ca.SX.sym("nu", Y.shape[0])
     lagrangian = lam_f * f + ca.dot(lam_g, g)
-    xq = ca.vertcat(xs, qs)
-    hess_xq, grad_xq = ca.hessian(lagrangian, xq)
-    nx_ = xs.shape[0]
+    hess_xq, grad_xq = ca.hessian(lagrangian, ca.vertcat(xs, qs))
+    n_vars = xs.shape[0]
     parts = {
         "f": ca.Function("f_parts", [xs, ps, qs], [f, ca.jacobian(f, xs), ca.jacobian(f, qs)]),
         "g": ca.Function("g_parts", [xs, ps, fs, qs],
                          [g, ca.jacobian(g, xs), ca.jacobian(g, fs), ca.jacobian(g, qs)]),
         "lagrangian": ca.Function("lagrangian_parts", [xs, ps, qs, lam_f, lam_g],
-                                  [hess_xq[:nx_, :nx_], hess_xq[:nx_, nx_:], hess_xq[nx_:, nx_:],
-                                   ca.gradient(lagrangian, fs), grad_xq[nx_:]]),
+                                  [hess_xq[:n_vars, :n_vars], hess_xq[:n_vars, n_vars:], hess_xq[n_vars:, n_vars:],
+                                   ca.gradient(lagrangian, fs), grad_xq[n_vars:]]),
         "inputs": ca.Function("point_inputs", [xs, ps], [Y, ca.jacobian(Y, xs)]),
         "inputs_hessian": ca.Function("point_inputs_hessian", [xs, ps, nu], [ca.hessian(ca.dot(nu, Y), xs)[0]]),
     }
-    if ca.depends_on(ca.jacobian(g, fs), fs) or ca.depends_on(f, fs):
-        raise ValueError("nlp_functions: the constraints must be linear in F and the objective free of F")
 
-    x, P = ca.MX.sym("x", nx_), ca.MX.sym("p", ps.shape[0])
+    x, P = ca.MX.sym("x", n_vars), ca.MX.sym("p", ps.shape[0])
     lf, lg = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
     p_model = P[model_slice]
     y_vec, dY = parts["inputs"](x, P)
@@ -114,12 +113,13 @@ def nlp_functions(ell: ca.Function, point: ca.Function, nodes: int, model_slice:
     jac_f, jac_q = blocks["jacobian"].map(n)(y, p_model)
     jacobian = dg_dx + ca.mtimes(dg_df, chained(jac_f)) + ca.mtimes(dg_dq, chained(jac_q))
     h_xx, h_xq, h_qq, mu_f, mu_q = parts["lagrangian"](x, P, Q_only, lf, lg)
-    points, nu, jac_q = blocks["hessian"].map(n)(y, p_model, ca.reshape(mu_f, n_f, n), ca.reshape(mu_q, n_q, n))
-    B = chained(jac_q)
+    point_hessians, nu_val, point_jac_q = blocks["hessian"].map(n)(
+        y, p_model, ca.reshape(mu_f, n_f, n), ca.reshape(mu_q, n_q, n))
+    B = chained(point_jac_q)
     cross = ca.mtimes(h_xq, B)
     hessian = (h_xx + cross + cross.T + ca.mtimes(B.T, ca.mtimes(h_qq, B))
-               + ca.mtimes(dY.T, ca.mtimes(_block_diagonal(points, y.shape[0]), dY))
-               + parts["inputs_hessian"](x, P, ca.vec(nu)))
+               + ca.mtimes(dY.T, ca.mtimes(_block_diagonal(point_hessians, y.shape[0]), dY))
+               + parts["inputs_hessian"](x, P, ca.vec(nu_val)))
     return {
         "f": ca.Function("nlp_f", [x, P], [f_val], ["x", "p"], ["f"]),
         "g": ca.Function("nlp_g", [x, P], [g_val], ["x", "p"], ["g"]),
