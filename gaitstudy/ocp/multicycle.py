@@ -57,7 +57,7 @@ from .. import interrupt
 from ..model import layout
 from ..model.gait2d import Gait2D
 from ..model.parameter_vector import ParameterLayout
-from . import objectives
+from . import objectives, point_blocks
 from .built_cache import BuiltCache
 from .nlp import HIP_X, NOMINAL_CYCLE_S, point_bounds, residual_row_scale, variable_scale
 from .problem import GaitProblem
@@ -258,33 +258,69 @@ def _scale(s: MultiCycleStructure) -> np.ndarray:
 
 
 def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
-    """Build the NLP of ``s`` (``model`` lends its Functions; checked against the structure)."""
+    """Build the NLP of ``s`` (``model`` lends its Functions; checked against the structure).  IPOPT's
+    derivatives come from per-point blocks (``point_blocks``; C with ``solver.compile``)."""
     if model_part(model) != s.gait.model_part:
         raise ValueError("build: the model does not have the structure's model part")
     start = time.perf_counter()
-    g_s, n, C = s.gait, s.gait.nodes, s.cycles
     decision, params = decision_layout(s), parameter_layout(s)
-    z, P = ca.MX.sym("z", decision.size), ca.MX.sym("P", params.size)
-    par = params.unpack(P)
-    X, U0, T, k = decision.unpack(z)
-    intervals = [T[c] * cycle_fraction(g_s.cycle) for c in range(C)]
-    X_prev, H = multi_cycle_previous(X, C, intervals, par["speed"], _closure_permutation(s), HIP_X)
-    U = total_controls(s, model, X, U0, k, par["model"])
-    E = ca.reshape(par["noise"], s.n_noise, s.nodes) if s.n_noise else None
+    point = _point_function(s, model)
+    x, P = ca.MX.sym("x", decision.size), ca.MX.sym("P", params.size)
+    F, Q = ca.MX.sym("F", point.size1_out(0), s.nodes), ca.MX.sym("Q", point.size1_out(1), s.nodes)
+    objective, g, inputs, _ = _transcribe(s, model, _scale(s) * x, P, F, Q)  # IPOPT works on z / scale
+    ell = ca.Function("ell", [x, P, F, Q], [objective, g, inputs])
+    functions = point_blocks.nlp_functions(ell, point, s.nodes, params.slices()["model"], s.gait.solver.compile)
+    options = {**s.gait.solver.ipopt_options(), "calc_lam_p": False, "no_nlp_grad": True,
+               **{k: functions[k] for k in ("grad_f", "jac_g", "hess_lag")}}
+    solver = ca.nlpsol("multicycle", "ipopt", {"x": x, "p": P, "f": functions["f"](x, P),
+                                               "g": functions["g"](x, P)}, options)
 
-    x, xd, u, p = (ca.SX.sym(name, size) for name, size in
-                   (("x", g_s.nx), ("xdot", g_s.nx), ("u", g_s.nu), ("p", g_s.np)))
-    e = ca.SX.sym("e", s.n_noise)
+    z = ca.MX.sym("z", decision.size)
+    par = params.unpack(P)
+    inputs = _transcribe(s, model, z, P, F, Q)[2]
+    objective, g, _, terms = _transcribe(s, model, z, P, *point.map(s.nodes)(inputs, par["model"]))
+    names = list(terms)
+    term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
+    nx, nu = s.gait.nx, s.gait.nu
+    X, Xdot, U = inputs[:nx, :], inputs[nx:2 * nx, :], inputs[2 * nx:2 * nx + nu, :]
+    outputs = model.outputs.map(s.nodes)(X, Xdot, U, par["model"])
+    wanted = ("joint_moments", "grf_bw", "contact_positions") + (("activations",) if s.gait.muscle_driven else ())
+    signal_function = ca.Function(
+        "signals", [z, P],
+        [X[3:layout.NQ, :], X[layout.NQ + 3:2 * layout.NQ, :], U] +
+        [outputs[model.output_names.index(w)] for w in wanted],
+        ["z", "P"], ["joint_angles", "joint_velocities", "controls", *wanted])
+    nlp_function = ca.Function("nlp", [z, P], [objective, g], ["z", "P"], ["f", "g"])
+    n_path = len(_present_muscles(model)) * s.nodes if s.gait.muscle_driven else 0
+    return BuiltMultiCycle(s, solver, nlp_function, term_function, signal_function, s.gait.nx * s.nodes, n_path,
+                           time.perf_counter() - start)
+
+
+def _point_function(s: MultiCycleStructure, model: Gait2D) -> ca.Function:
+    """(y, p) -> (F, Q) at one point, y = [x; xdot; u; e]: the residual f(x, xdot, u, p) - B e with the
+    noise e (N m) on the equation-of-motion rows of ``noise_joints`` (unscaled), and Q = GRF (BW)."""
+    g_s = s.gait
+    y, p = ca.SX.sym("y", 2 * g_s.nx + g_s.nu + s.n_noise), ca.SX.sym("p", g_s.np)
+    x, xd, u, e = y[:g_s.nx], y[g_s.nx:2 * g_s.nx], y[2 * g_s.nx:2 * g_s.nx + g_s.nu], y[2 * g_s.nx + g_s.nu:]
     rows = np.zeros((g_s.nx, s.n_noise))
     for j, joint in enumerate(s.noise_joints):
         rows[NOISE_ROW0 + layout.JOINTS.index(joint), j] = 1.0
-    row_scale = residual_row_scale(g_s.actuation, NOMINAL_CYCLE_S * cycle_fraction(g_s.cycle) / n)
-    f = (model.dynamics(x, xd, u, p) - ca.mtimes(ca.DM(rows), e)) * row_scale
-    out = model.outputs(x=x, xdot=xd, u=u, p=p)
-    node = ca.Function("node", [x, xd, u, p, e], [f, out["grf_bw"]])
-    Xdot = (X - X_prev) / ca.repmat(H, g_s.nx, 1)
-    F, grf = node.map(s.nodes)(X, Xdot, U, par["model"], E if E is not None else ca.DM.zeros(0, s.nodes))
+    residual = model.dynamics(x, xd, u, p) - ca.mtimes(ca.DM(rows), e)
+    return ca.Function("point", [y, p], [residual, model.outputs(x=x, xdot=xd, u=u, p=p)["grf_bw"]])
 
+
+def _transcribe(s: MultiCycleStructure, model: Gait2D, z, P, F, Q):
+    """(objective, g, point inputs, terms) of the series at ``z``, given the point outputs F (residuals,
+    unscaled) and Q (GRF) at every point (``_point_function``); the point inputs are [x; xdot; u; e]
+    per point (one column each)."""
+    g_s, n, C = s.gait, s.gait.nodes, s.cycles
+    par = parameter_layout(s).unpack(P)
+    X, U0, T, k = decision_layout(s).unpack(z)
+    intervals = [T[c] * cycle_fraction(g_s.cycle) for c in range(C)]
+    X_prev, H = multi_cycle_previous(X, C, intervals, par["speed"], _closure_permutation(s), HIP_X)
+    U = total_controls(s, model, X, U0, k, par["model"])
+    E = ca.reshape(par["noise"], s.n_noise, s.nodes) if s.n_noise else ca.DM.zeros(0, s.nodes)
+    Xdot = (X - X_prev) / ca.repmat(H, g_s.nx, 1)
     total = sum(intervals)
     weights_t = H / total  # time weight of every point, summing to 1
     terms = {}
@@ -292,7 +328,7 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
         if term == "tracking":
             mean = ca.reshape(par["track_mean"], len(TRACKED), s.nodes)
             sd = ca.reshape(par["track_sd"], len(TRACKED), s.nodes)
-            z2 = ca.sum1(((ca.vertcat(X[3:layout.NQ, :], grf) - mean) / sd) ** 2)
+            z2 = ca.sum1(((ca.vertcat(X[3:layout.NQ, :], Q) - mean) / sd) ** 2)
             duration = ((sum(T[c] for c in range(C)) / C - par["duration_mean"]) / par["duration_sd"]) ** 2
             terms[term] = (ca.dot(weights_t, z2) + duration) / (len(TRACKED) + 1)
         elif term == "effort":
@@ -304,26 +340,9 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
             terms[term] = objectives.regularisation(X[1:, :], x_next[1:, :], U, u_next) / C ** 2
     objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(g_s.weighted))
     present = _present_muscles(model) if g_s.muscle_driven else []
-    path = [ca.vec(U[present, :])] if present else []
-    g = ca.vertcat(ca.vec(F), *path)
-    names = list(terms)
-    term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
-    outputs = model.outputs.map(s.nodes)(X, Xdot, U, par["model"])
-    wanted = ("joint_moments", "grf_bw", "contact_positions") + (("activations",) if g_s.muscle_driven else ())
-    signal_function = ca.Function(
-        "signals", [z, P],
-        [X[3:layout.NQ, :], X[layout.NQ + 3:2 * layout.NQ, :], U] +
-        [outputs[model.output_names.index(w)] for w in wanted],
-        ["z", "P"], ["joint_angles", "joint_velocities", "controls", *wanted])
-    nlp_function = ca.Function("nlp", [z, P], [objective, g], ["z", "P"], ["f", "g"])
-    oracle = nlp_function.expand()
-    zs, ps = ca.SX.sym("z", z.shape[0]), ca.SX.sym("P", P.shape[0])
-    f_sx, g_sx = oracle(_scale(s) * zs, ps)
-    solver = ca.nlpsol("multicycle", "ipopt", {"x": zs, "p": ps, "f": f_sx, "g": g_sx},
-                       g_s.solver.ipopt_options())
-    n_path = len(present) * s.nodes
-    return BuiltMultiCycle(s, solver, nlp_function, term_function, signal_function, g_s.nx * s.nodes, n_path,
-                           time.perf_counter() - start)
+    row_scale = residual_row_scale(g_s.actuation, NOMINAL_CYCLE_S * cycle_fraction(g_s.cycle) / n)
+    g = ca.vertcat(ca.vec(F * row_scale), *([ca.vec(U[present, :])] if present else []))
+    return objective, g, ca.vertcat(X, Xdot, U, E), terms
 
 
 _BUILT: BuiltCache[BuiltMultiCycle] = BuiltCache()

@@ -1,5 +1,6 @@
 """IPOPT's derivative functions assembled from per-point blocks (ocp.point_blocks) against CasADi's AD of
-the whole expanded NLP, on every transcription and term, and compiled against the virtual machine."""
+the whole expanded NLP, on every transcription and term and on noisy multi-cycle series, and compiled
+against the virtual machine."""
 
 from dataclasses import replace
 
@@ -9,6 +10,7 @@ import pytest
 
 from gaitstudy.model import Gait2D, ProsthesisParameters, default_parameters
 from gaitstudy.model.codegen import compiler_available
+from gaitstudy.ocp import multicycle
 from gaitstudy.ocp import nlp as nlp_module
 from gaitstudy.ocp.nlp import build, parameter_vector, variable_scale
 from gaitstudy.ocp.problem import GaitProblem, SolverSettings
@@ -126,3 +128,37 @@ def test_an_unwritable_cache_leaves_the_blocks_uncompiled_with_a_warning(tmp_pat
         built = build(structure_of(model, compiled_problem), model)
     plain = build(structure_of(model, problem), model)
     _assert_same_functions(built, plain, *_point(plain, model, problem))
+
+
+MULTICYCLE_CASES = {
+    "torque-driven, 3 half cycles, shared feedback, noise on two joints": (
+        GaitProblem(nodes=6, cycle="half", solver=VM,
+                    weights={"tracking": 1.0, "effort": 0.001, "regularisation": 1e-4}),
+        "torques", 3, ("hip_r", "knee_l"), "shared"),
+    "muscle-driven, 2 full cycles, shared feedback": (
+        GaitProblem(nodes=6, solver=VM, weights={"tracking": 1.0, "effort": 10.0}), "muscles", 2, ("ankle_r",),
+        "shared"),
+}
+
+
+@pytest.mark.parametrize("case", list(MULTICYCLE_CASES))
+def test_multicycle_derivatives_equal_the_ad_of_the_expanded_nlp(case):
+    problem, kind, cycles, joints, feedback = MULTICYCLE_CASES[case]
+    model = _model(kind)
+    built = multicycle.build(multicycle.multicycle_structure(model, problem, cycles, joints, feedback), model)
+    s, rng = built.structure, np.random.default_rng(4)
+    guess = make_guess(model, replace(problem, nodes=s.nodes // cycles), "winter")
+    scale = multicycle._scale(s)
+    z = multicycle.tile(s, guess.X, guess.U, [guess.T] * 1, problem.speed_m_per_s, k=[2.0, 0.3])
+    x = z / scale * (1 + 0.02 * rng.standard_normal(z.size))
+    P = multicycle.parameter_vector(built, model, problem, rng.normal(size=(s.n_noise, s.nodes)))
+    lam_f, lam_g = 0.7, rng.standard_normal(built.n_dynamics + built.n_path)
+    xs, ps = ca.SX.sym("x", x.size), ca.SX.sym("P", P.size)
+    fs, gs = built.nlp_function.expand()(scale * xs, ps)
+    ls, lg = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", gs.shape[0])
+    reference = ca.Function("reference", [xs, ps, ls, lg], [
+        ca.gradient(fs, xs), ca.jacobian(gs, xs), ca.triu(ca.hessian(ls * fs + ca.dot(lg, gs), xs)[0])])
+    grad, jac, hess = reference(x, P, lam_f, lam_g)
+    _assert_close(built.solver.get_function("nlp_grad_f")(x, P)[1], grad, "grad f")
+    _assert_close(built.solver.get_function("nlp_jac_g")(x, P)[1], jac, "jac g")
+    _assert_close(built.solver.get_function("nlp_hess_l")(x, P, lam_f, lam_g), hess, "Lagrangian Hessian")
