@@ -8,7 +8,7 @@ A file is written to a temporary name and renamed into place (atomic), while hol
 lock (``<file>.lock``), so two workers needing the same structure at once build it once: the second
 waits and loads.  A file that cannot be read is rebuilt; a cache that cannot be written is skipped.
 A stored NLP with compiled point blocks (``solver.compile``) refers to their C libraries in the
-``codegen`` cache.
+``codegen`` cache; without them it cannot be loaded and is rebuilt (which compiles them again).
 
 Opt-in: only with ``GAITSTUDY_NLP_STORE=1`` in the environment; otherwise every process builds its
 own.  Since the derivatives are assembled from per-point blocks (``point_blocks``), a build is cheap

@@ -66,3 +66,17 @@ def test_the_store_is_opt_in(torque_model, monkeypatch, tmp_path):
     monkeypatch.setenv(nlp_store.STORE_VARIABLE, "1")
     nlp_store.built_nlp(torque_model, problem)
     assert nlp_store.store_path(structure_of(torque_model, problem)).exists()
+
+
+def test_a_stored_nlp_whose_compiled_blocks_were_removed_is_rebuilt(torque_model, monkeypatch, tmp_path):
+    monkeypatch.setenv("GAITSTUDY_CACHE", str(tmp_path))
+    problem = GaitProblem(nodes=5, weights={"tracking": 1.0}, solver=SolverSettings(max_iter=5, compile=True))
+    structure = structure_of(torque_model, problem)
+    assert not nlp_store.load_or_build(structure, torque_model).loaded
+    libraries = list((tmp_path / "codegen").glob("point_*.so"))
+    assert libraries and nlp_store.load_or_build(structure, torque_model).loaded
+    for library in libraries:  # a cleaned codegen cache: the stored NLP cannot load its blocks
+        library.unlink()
+    rebuilt = nlp_store.load_or_build(structure, torque_model)
+    assert not rebuilt.loaded and list((tmp_path / "codegen").glob("point_*.so"))
+    assert nlp_store.load(nlp_store.store_path(structure), structure).loaded
