@@ -9,12 +9,12 @@ Cycle duration 1.1396 +- 0.05 s at 1.325 m/s (winter_normal_scalars.csv).
 
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 
 import numpy as np
-import pandas as pd
 from scipy.interpolate import CubicSpline
 
 TRACKED = ("hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l", "knee_angle_l",
@@ -36,12 +36,16 @@ class TrackingData:
 
 
 @lru_cache(maxsize=1)
-def _tables() -> tuple[pd.DataFrame, pd.DataFrame]:
+def _tables() -> tuple[dict, dict]:
+    """Winter's cycle table (column -> values over the cycle) and scalars (variable -> {mean, sd}),
+    read with the csv module: pandas would add 0.2-0.3 s to the start of every worker."""
     data = resources.files("gaitstudy") / "data"
     with (data / "winter_normal_walking.csv").open() as fh:
-        cycle = pd.read_csv(fh)
+        rows = list(csv.DictReader(fh))
+    cycle = {column: np.array([float(row[column]) for row in rows]) for column in rows[0]}
     with (data / "winter_normal_scalars.csv").open() as fh:
-        scalars = pd.read_csv(fh).set_index("variable")
+        scalars = {row["variable"]: {k: float(v) for k, v in row.items() if k in ("mean", "sd") and v}
+                   for row in csv.DictReader(fh)}
     return cycle, scalars
 
 
@@ -53,11 +57,11 @@ def winter_data(phases) -> TrackingData:
     """Winter's data at cycle phases ``phases`` (any real numbers; periodic with period 1)."""
     cycle, scalars = _tables()
     phases = np.asarray(phases, dtype=float)
-    grid = np.append(cycle["pct_gait_cycle"].to_numpy() / 100.0, 1.0)
+    grid = np.append(cycle["pct_gait_cycle"] / 100.0, 1.0)
     mean, sd = [], []
     for name in TRACKED:
         for column, out in ((f"{name}_mean_{_unit(name)}", mean), (f"{name}_sd_{_unit(name)}", sd)):
-            values = cycle[column].to_numpy()
+            values = cycle[column]
             spline = CubicSpline(grid, np.append(values, values[0]), bc_type="periodic")
             out.append(spline(np.mod(phases, 1.0)))
     floors = np.array([GRF_SD_FLOOR_BW if n.startswith("GRF") else ANGLE_SD_FLOOR_RAD for n in TRACKED])
@@ -65,7 +69,7 @@ def winter_data(phases) -> TrackingData:
         phases=phases,
         mean=np.column_stack(mean),
         sd=np.maximum(np.column_stack(sd), floors),
-        duration_s=float(scalars.loc["dur", "mean"]),
-        duration_sd_s=float(scalars.loc["dur", "sd"]),
-        speed_m_per_s=float(scalars.loc["speed", "mean"]),
+        duration_s=scalars["dur"]["mean"],
+        duration_sd_s=scalars["dur"]["sd"],
+        speed_m_per_s=scalars["speed"]["mean"],
     )
