@@ -269,18 +269,15 @@ def build(s: MultiCycleStructure, model: Gait2D) -> BuiltMultiCycle:
     F, Q = ca.MX.sym("F", point.size1_out(0), s.nodes), ca.MX.sym("Q", point.size1_out(1), s.nodes)
     objective, g, inputs, _ = _transcribe(s, model, _scale(s) * x, P, F, Q)  # IPOPT works on z / scale
     ell = ca.Function("ell", [x, P, F, Q], [objective, g, inputs])
-    functions = point_blocks.nlp_functions(ell, point, s.nodes, params.slices()["model"], s.gait.solver.compile)
-    options = {**s.gait.solver.ipopt_options(), "calc_lam_p": False, "no_nlp_grad": True,
-               **{k: functions[k] for k in ("grad_f", "jac_g", "hess_lag")}}
-    solver = ca.nlpsol("multicycle", "ipopt", {"x": x, "p": P, "f": functions["f"](x, P),
-                                               "g": functions["g"](x, P)}, options)
+    solver = point_blocks.ipopt_solver("multicycle", ell, point, s.nodes, params.slices()["model"], s.gait.solver)
 
     z = ca.MX.sym("z", decision.size)
     par = params.unpack(P)
-    inputs = _transcribe(s, model, z, P, F, Q)[2]
-    objective, g, _, terms = _transcribe(s, model, z, P, *point.map(s.nodes)(inputs, par["model"]))
+    objective, g, inputs, terms = _transcribe(s, model, z, P, F, Q)
     names = list(terms)
-    term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
+    on_points = ca.Function("on_points", [z, P, F, Q], [objective, g] + [terms[t] for t in names])
+    objective, g, *term_values = point_blocks.at_points(on_points, point, z, P, inputs, par["model"])
+    term_function = ca.Function("terms", [z, P], term_values, ["z", "P"], names)
     nx, nu = s.gait.nx, s.gait.nu
     X, Xdot, U = inputs[:nx, :], inputs[nx:2 * nx, :], inputs[2 * nx:2 * nx + nu, :]
     outputs = model.outputs.map(s.nodes)(X, Xdot, U, par["model"])

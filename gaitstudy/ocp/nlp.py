@@ -168,21 +168,16 @@ def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
     F, Q = ca.MX.sym("F", sizes[0], n), ca.MX.sym("Q", sizes[1], n)
     objective, g, inputs, _ = _transcribe(s, periodicity, variable_scale(s) * x, P, F, Q)
     ell = ca.Function("ell", [x, P, F, Q], [objective, g, inputs])  # IPOPT works on z / variable_scale
-    functions = point_blocks.nlp_functions(ell, point, n, params.slices()["model"], s.solver.compile)
-    # No multipliers of P: their gradient would need derivatives of the compiled point blocks.
-    options = {**s.solver.ipopt_options(), "calc_lam_p": False, "no_nlp_grad": True,
-               **{k: functions[k] for k in ("grad_f", "jac_g", "hess_lag")}}
-    solver = ca.nlpsol("gait", "ipopt", {"x": x, "p": P, "f": functions["f"](x, P),
-                                         "g": functions["g"](x, P)}, options)
+    solver = point_blocks.ipopt_solver("gait", ell, point, n, params.slices()["model"], s.solver)
 
     z = ca.MX.sym("z", decision.size)
     par = params.unpack(P)
-    inputs = _transcribe(s, periodicity, z, P, F, Q)[2]
-    terms = _transcribe(s, periodicity, z, P, *point.map(n)(inputs, par["model"]))[3]
+    _, _, inputs, terms = _transcribe(s, periodicity, z, P, F, Q)
     names = list(terms)
-    term_function = ca.Function("terms", [z, P], [terms[t] for t in names], ["z", "P"], names)
-    X, U, V, T = decision.unpack(z)
-    Xc, Xdc, Uc, _ = collocate(s, periodicity, X, U, V, T, par["speed"])
+    terms_of = ca.Function("terms_of", [z, P, F, Q], [terms[t] for t in names])
+    term_function = ca.Function("terms", [z, P], point_blocks.at_points(terms_of, point, z, P, inputs, par["model"]),
+                                ["z", "P"], names)
+    Xc, Xdc, Uc = inputs[:s.nx, :], inputs[s.nx:2 * s.nx, :], inputs[2 * s.nx:, :]
     outputs = model.outputs.map(n)(Xc, Xdc, Uc, par["model"])
     wanted = [k for k in SIGNALS if k in model.output_names]
     signal_function = ca.Function(

@@ -60,6 +60,24 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         return functions
 
 
+def ipopt_solver(name: str, ell: ca.Function, point: ca.Function, nodes: int, model_slice: slice,
+                 settings) -> ca.Function:
+    """IPOPT (``nlpsol`` on x and p = P) with the derivatives of :func:`nlp_functions`; ``settings``: the
+    problem's SolverSettings (its ``compile`` compiles the point blocks)."""
+    functions = nlp_functions(ell, point, nodes, model_slice, settings.compile)
+    x, P = ca.MX.sym("x", ell.size1_in(0)), ca.MX.sym("p", ell.size1_in(1))
+    # No multipliers of P: their gradient would need derivatives of the compiled point blocks.
+    options = {**settings.ipopt_options(), "calc_lam_p": False, "no_nlp_grad": True,
+               **{k: functions[k] for k in ("grad_f", "jac_g", "hess_lag")}}
+    return ca.nlpsol(name, "ipopt", {"x": x, "p": P, "f": functions["f"](x, P), "g": functions["g"](x, P)}, options)
+
+
+def at_points(function: ca.Function, point: ca.Function, z, P, inputs, p_model) -> list:
+    """The outputs of ``function(z, P, F, Q)`` with F and Q the point values at ``inputs`` (n_y x nodes,
+    symbolic in z and P): the transcription evaluated on the model (its terms, say)."""
+    return function.call([z, P, *point.map(inputs.shape[1])(inputs, p_model)])
+
+
 def _block_diagonal(mapped, block_columns: int):
     """blockdiag of the blocks of a mapped Function's output (its horzcat over the points)."""
     return ca.diagcat(*ca.horzsplit(mapped, block_columns))
