@@ -50,7 +50,10 @@ description: chapter IV sagittal prosthesis alignment, 20 virtual subjects x 10 
 task: gait
 options:
   model: {preset: gait2d}
-  solver: {preset: default}
+  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
+  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
+  # has not been run at it yet.
+  solver: {preset: default, tol: 1.0e-4}
   problem:
     nodes: 60
     scheme: backward_euler

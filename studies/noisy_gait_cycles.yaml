@@ -21,6 +21,10 @@ description: section 6.5 convergence over the number of half cycles, 5 noise sam
 task: noisy_gait
 options:
   model: {preset: gait2d_torques}
+  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
+  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
+  # has not been run at it yet.
+  solver: {tol: 1.0e-4}
   problem:
     nodes: 30
     cycle: half

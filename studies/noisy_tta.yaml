@@ -29,7 +29,10 @@ options:
     speed_m_per_s: 1.325
     weights: {effort: 10.0, regularisation: 1.0e-4}
   start: {guess: standing}
-  solver: {max_iter: 1000}
+  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
+  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
+  # has not been run at it yet.
+  solver: {max_iter: 1000, tol: 1.0e-4}
   noise: {cycles: 5, distribution: uniform, feedback: shared, seed: 0, joints: [hip_r, knee_r, hip_l, knee_l],
           max_gain_p: 10.0, max_gain_d: 1.0}
 factors:

@@ -86,7 +86,10 @@ description: chapter V, effort and four smooth metabolic models from 25 random s
 task: gait
 options:
   model: {preset: gait2d}
-  solver: {preset: default}
+  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
+  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
+  # has not been run at it yet.
+  solver: {preset: default, tol: 1.0e-4}
   problem:
     nodes: 30
     scheme: backward_euler

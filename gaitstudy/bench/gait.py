@@ -7,8 +7,9 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
   ... coarse mesh first    the last two with the speed chain on the coarse mesh of ``coarse_nodes:
                            auto`` (10 points), then 60 points from it (ocp.continuation)
   from reference           the shipped reference solution (``start: {guess: reference}``)
-  TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter' solution
-  ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-4,
+  TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter, coarse mesh
+                           first' solution (the default path)
+  ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-6,
                            bound_push = bound_frac = 1e-8 instead of 0.1, 0.01, 0.01)
 for ``hessian`` = exact (SolverSettings' default), limited-memory and auto (SolverSettings.for_start:
 exact from standing and Winter's data, limited-memory from the reference and from the able
@@ -92,12 +93,13 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
     coarse = coarse_nodes(able, p_chain, "standing", "auto")
     rows = (chain_rows("able chain from standing", able, p_chain, "standing", SPEEDS, None)[0]
             + chain_rows("able chain from standing, coarse mesh first", able, p_chain, "standing", SPEEDS, coarse)[0])
-    winter_rows, winter = chain_rows("able from Winter", able, p_winter, "winter", (), None)
-    rows += winter_rows + chain_rows("able from Winter, coarse mesh first", able, p_winter, "winter", (), coarse)[0]
+    rows += chain_rows("able from Winter", able, p_winter, "winter", (), None)[0]
+    winter_rows, winter = chain_rows("able from Winter, coarse mesh first", able, p_winter, "winter", (), coarse)
+    rows += winter_rows
     warm = p_warm.solver.hessian
     p_near = replace(p_warm, solver=replace(p_warm.solver, **WARM_START))
     for case, model, problem, guess in (("able from reference", able, p_warm, "reference"),
-                                        ("TTA1 warm from 'able from Winter'", tta, p_warm, winter),
+                                        ("TTA1 warm from 'able from Winter, coarse mesh first'", tta, p_warm, winter),
                                         ("able from reference, warm-start settings", able, p_near, "reference"),
                                         ("TTA1 warm, warm-start settings", tta, p_near, winter)):
         setup = _setup(model, problem)

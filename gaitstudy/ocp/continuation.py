@@ -34,9 +34,19 @@ from .transcription import cycle_fraction
 # 4.8-5.3 s.  The iteration counts of cold starts move by up to a factor of 3 with rounding-level changes
 # of the derivatives (two at a time, coarse first: TTA1 1237 -> 1390 iterations, 15 s; with asymmetry
 # 734 -> 2049, 45 s; metabolic 896 -> 570, 6.7 s; the small subject 346 -> 406, 2.5 s; the half cycle
-# 550 -> 518, 3.3 s, direct 590, 8.6 s), so each figure above is one sample.
+# 550 -> 518, 3.3 s, direct 590, 8.6 s), so each figure above is one sample.  All of these at IPOPT
+# tol 1e-4, the default until 2026-12-16, whose objectives are early stops (SolverSettings.tol).  At
+# tol 1e-8 (``gaitstudy bench gait``): from Winter's data 444 -> 327 iterations, 13.6-15.7 -> 3.0-4.3
+# s, objective 0.400253 -> 0.395181; the chain 1229 -> 551, 38-40 -> 6.0-6.5 s, 0.396072 -> 0.395727.
 COARSE_POINTS_PER_CYCLE = 10
 COARSE_RATIO = 3
+# The coarse stage only makes the fine stage's start, so it stops at IPOPT tol COARSE_TOL at the finest
+# (a problem's looser tol applies as it is), and the fine stage's barrier starts there (mu_init =
+# the coarse tol).  Measured at 60 points, tol 1e-8, from Winter's data, three subjects (1.65/60,
+# 1.80/75, 1.90/90 m/kg): coarse stage at 1e-8 487-587 iterations, 7.2-9.0 s; at 1e-4 327-524
+# iterations, 3.1-7.2 s, the same optima; the fine stage from mu_init 1e-6 instead of 1e-4 359-582
+# iterations, 3.9-8.8 s.
+COARSE_TOL = 1e-4
 COARSE_STARTS = ("standing", "winter")
 
 
@@ -55,18 +65,21 @@ def coarse_nodes(model: Gait2D, problem: GaitProblem, guess, setting="auto") -> 
 
 def mesh_stages(problem: GaitProblem, coarse: Optional[int]) -> tuple[GaitProblem, Optional[GaitProblem]]:
     """The problem the speed chain is solved with and the problem of the solve on the problem's points
-    that follows it (None without ``coarse``): ``problem`` on ``coarse`` points, then
-    :func:`warm_settings`."""
+    that follows it (None without ``coarse``): ``problem`` on ``coarse`` points with tol at least
+    COARSE_TOL, then :func:`warm_settings` from mu_init = that tol."""
     if coarse is None:
         return problem, None
-    return replace(problem, nodes=coarse), warm_settings(problem)
+    tol = max(problem.solver.tol, COARSE_TOL)
+    mesh = replace(problem, nodes=coarse, solver=replace(problem.solver, tol=tol))
+    return mesh, warm_settings(problem, mu_init=tol)
 
 
-def warm_settings(problem: GaitProblem) -> GaitProblem:
-    """``problem`` with WARM_START for the IPOPT fields it leaves at IPOPT's defaults (None)."""
+def warm_settings(problem: GaitProblem, mu_init: float = WARM_START["mu_init"]) -> GaitProblem:
+    """``problem`` with WARM_START (its mu_init replaced by ``mu_init``) for the IPOPT fields it
+    leaves at IPOPT's defaults (None)."""
     solver = problem.solver
-    return replace(problem, solver=replace(solver, **{k: v for k, v in WARM_START.items()
-                                                      if getattr(solver, k) is None}))
+    warm = {**WARM_START, "mu_init": mu_init}
+    return replace(problem, solver=replace(solver, **{k: v for k, v in warm.items() if getattr(solver, k) is None}))
 
 
 def speed_continuation(model: Gait2D, problem: GaitProblem, speeds=DEFAULT_SPEEDS,

@@ -23,8 +23,13 @@ DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's 
 
 # IPOPT settings for a solve that starts at a nearby solution: a small initial barrier parameter and
 # almost no push into the interior of the bounds, so the first iterate stays at that solution
-# (``solver:`` options of a study; ``SolverSettings(**WARM_START)``).
-WARM_START = {"mu_init": 1e-4, "bound_push": 1e-8, "bound_frac": 1e-8}
+# (``solver:`` options of a study; ``SolverSettings(**WARM_START)``).  mu_init 1e-6 suits a start
+# solved to the default tol 1e-8: with 1e-4 the first barrier problem's optimum lies far from it
+# (TTA1 from the able gait: 0.789 at mu 1e-4 against 0.729 at the end).  Measured at 60 points from
+# Winter-started able solutions of three subjects (1.65/60, 1.80/75, 1.90/90 m/kg): TTA1 84-166 ->
+# 59-104 iterations, 2.8-5.2 -> 1.5-3.7 s, the same optima; from the shipped reference 63-97 ->
+# 40-136.  (ocp.continuation's fine stage starts at its coarse stage's tol instead.)
+WARM_START = {"mu_init": 1e-6, "bound_push": 1e-8, "bound_frac": 1e-8}
 
 
 class ProblemError(ValueError):
@@ -50,11 +55,17 @@ class SolverSettings:
     continuation.  So exact stays the default and auto is a study's choice.  Since second-order
     corrections are off (``max_soc``), exact is also the faster from a solution (``gaitstudy bench
     gait``: from the reference 87 against 194 iterations, 31 against 251 with WARM_START); L-BFGS still
-    ends lower (from Winter's data 0.39802 against 0.40635).
+    ends lower (from Winter's data 0.39802 against 0.40635).  These figures are at tol 1e-4, whose
+    objectives are early stops (``tol`` below); at 1e-8 exact reaches 0.39518 from Winter's data.
     """
 
     hessian: str = "exact"
-    tol: float = 1e-4
+    # IPOPT's tol (its own default).  With 1e-4 IPOPT stops while the barrier still holds many bounded
+    # variables (excitations, activations) off their bounds: at 60 points from Winter's data, coarse
+    # mesh first, 0.40119 at 1e-4, 0.39581 at 1e-5, 0.39524 at 1e-6, 0.39518 at 1e-7 and 1e-8 (56, 60,
+    # 72, 74, 74 iterations of the fine stage), and what looked like distinct local optima (0.40119,
+    # 0.40174, 0.40635) were such early stops.
+    tol: float = 1e-8
     constraint_tol: float = 1e-4
     max_iter: int = 3000
     mumps_pivot_order: int = 5  # METIS

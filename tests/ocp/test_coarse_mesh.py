@@ -4,7 +4,7 @@ import pytest
 import yaml
 
 from gaitstudy.model import Gait2D, default_parameters
-from gaitstudy.ocp.continuation import coarse_nodes, warm_settings
+from gaitstudy.ocp.continuation import COARSE_TOL, coarse_nodes, mesh_stages, warm_settings
 from gaitstudy.ocp.problem import WARM_START, GaitProblem, SolverSettings
 from gaitstudy.tasks import gait
 from gaitstudy.tasks.options import parse
@@ -38,6 +38,18 @@ def test_the_fine_step_gets_the_warm_start_settings_the_problem_leaves_unset():
     assert (solver.bound_push, solver.bound_frac) == (WARM_START["bound_push"], WARM_START["bound_frac"])
 
 
+def test_the_coarse_stage_stops_at_coarse_tol_and_the_fine_stage_starts_its_barrier_there():
+    tight = GaitProblem(nodes=60, solver=SolverSettings(tol=1e-8))
+    coarse, fine = mesh_stages(tight, 10)
+    assert (coarse.nodes, coarse.solver.tol) == (10, COARSE_TOL)
+    assert (fine.nodes, fine.solver.tol, fine.solver.mu_init) == (60, 1e-8, COARSE_TOL)
+    assert fine.solver.bound_push == WARM_START["bound_push"]
+    loose = GaitProblem(nodes=60, solver=SolverSettings(tol=1e-3))
+    coarse, fine = mesh_stages(loose, 10)
+    assert (coarse.solver.tol, fine.solver.mu_init) == (1e-3, 1e-3)
+    assert mesh_stages(tight, None) == (tight, None)
+
+
 def test_a_cold_start_solves_on_the_coarse_mesh_then_on_the_problem_mesh():
     options = {"solver": {"tol": 1e-3, "constraint_tol": 1e-3}, "problem": {"nodes": 24},
                "start": {"guess": "winter", "speeds": [1.0], "coarse_nodes": 8}}
@@ -46,7 +58,7 @@ def test_a_cold_start_solves_on_the_coarse_mesh_then_on_the_problem_mesh():
     chain, start = gait.start_chain(model, job.problem, job.guess, job.speeds, 0, False, job.coarse_nodes)
     assert [(s.nodes, s.speed_m_per_s) for s in chain] == [(8, 1.0), (8, 1.325), (24, 1.325)]
     assert all(s.success for s in chain), [s.status for s in chain]
-    assert chain[-1].problem["solver"]["mu_init"] == WARM_START["mu_init"]
+    assert chain[-1].problem["solver"]["mu_init"] == 1e-3  # where the coarse stage stopped (its tol)
     assert chain[0].problem["solver"]["mu_init"] is None
     assert start == "winter -> 1 m/s (8 points) -> 1.325 m/s (8 points) -> 24 points"
     # the fine step starts at the coarse solution: far fewer iterations than the coarse cold start

@@ -1,6 +1,6 @@
 # IPOPT as measured best on the 60-node gait problem (see gaitstudy.ocp.problem.SolverSettings).
 hessian: exact
-tol: 1.0e-4
+tol: 1.0e-8
 constraint_tol: 1.0e-4
 max_iter: 3000
 mumps_pivot_order: 5
