@@ -3,9 +3,9 @@ docs/results-format.md); a folder that fails its checks has only its status 'dam
 
 from __future__ import annotations
 
+import csv
 import io
-
-import pandas as pd
+import math
 
 from .plan import Plan
 from .store import ResultStore, write_atomic
@@ -34,13 +34,26 @@ def summary_rows(plan: Plan, store: ResultStore) -> list[dict]:
 
 
 def write_summary_csv(plan: Plan, store: ResultStore) -> None:
-    frame = pd.DataFrame(summary_rows(plan, store))
+    """summary.csv with the columns of every row (empty where a row has none, or for None and NaN).
+    Written with the csv module: pandas would add 0.2 s of import to every run."""
+    rows = summary_rows(plan, store)
     replicate = ["replicate"] if plan.study.replicates > 1 else []
     head = ["job_id", "task", "subject", "condition", *replicate, *[f.name for f in plan.study.factors],
             *SOLVER_COLUMNS]
-    terms = sorted(c for c in frame.columns if c.startswith(("term_", "weight_")) and c not in head)
-    rest = [c for c in frame.columns if c not in head and c not in terms]
-    frame = frame.reindex(columns=[*head, *terms, *rest])
+    columns = list(dict.fromkeys(c for row in rows for c in row))
+    terms = sorted(c for c in columns if c.startswith(("term_", "weight_")) and c not in head)
+    rest = [c for c in columns if c not in head and c not in terms]
     buffer = io.StringIO()
-    frame.to_csv(buffer, index=False)
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow([*head, *terms, *rest])
+    for row in rows:
+        writer.writerow([_cell(row.get(c)) for c in (*head, *terms, *rest)])
     write_atomic(store.root / "summary.csv", buffer.getvalue())
+
+
+def _cell(value) -> str:
+    """A value as pandas' to_csv writes it (empty for None and NaN, repr for floats), except that an
+    integer stays one in a column with empty cells (pandas wrote 392.0 there)."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    return repr(value) if isinstance(value, float) else str(value)
