@@ -1,8 +1,9 @@
 """``gaitstudy bench runner``: parallel efficiency and per-job overhead of the study runner.
 
-Two studies, each run with 1 and 2 workers from an empty folder (every job solved):
-  smoke        studies/smoke.yaml: 4 jobs in two chains ABLE -> TTA whose lengths differ
-  independent  4 ABLE jobs of near-identical subjects (1.78-1.81 m), no guess dependencies
+Three studies, each run with 1 and 2 workers from an empty folder (every job solved):
+  smoke           studies/smoke.yaml: 4 jobs in two chains ABLE -> TTA whose lengths differ
+  independent     4 ABLE jobs of near-identical subjects (1.78-1.81 m), no guess dependencies
+  independent_12  the same with 12 subjects (1.78-1.89 m)
 
   efficiency(n)    = T_1 / (n T_n)      T_n: wall time of ``gaitstudy run --jobs n`` in a fresh process
   bound(n)         = T_1 / (n max(T_1 / n, critical path))   the best any schedule can do; the
@@ -21,6 +22,9 @@ the first built.  Each timed run starts with an empty store; the C libraries of 
                    that workers cannot share, the parent's start-up and planning (``gaitstudy run
                    --dry-run``) plus a worker's start (process, imports of the gait task, its first
                    NLP from the store), measured in a fresh process (median of REPEATS).
+  job-size bound   = T_1 / (n (F + M)) for each independent study: M is the shortest finish of the
+                   serial run's job times split over the n workers (every split tried), the best a
+                   schedule that knew the job times in advance could do after the start-up.
 """
 
 from __future__ import annotations
@@ -39,16 +43,34 @@ from pathlib import Path
 from ..runner.plan import load_plan
 
 INDEPENDENT = """\
-name: independent
+name: {name}
 task: gait
 options:
-  solver: {preset: coarse}
-  problem: {nodes: 24, weights: {tracking: 1.0, effort: 10.0}}
-  start: {guess: winter, speeds: []}
+  solver: {{preset: coarse}}
+  problem: {{nodes: 24, weights: {{tracking: 1.0, effort: 10.0}}}}
+  start: {{guess: winter, speeds: []}}
 subjects:
-  explicit: [{height_m: 1.78, mass_kg: 75}, {height_m: 1.79, mass_kg: 75},
-             {height_m: 1.80, mass_kg: 75}, {height_m: 1.81, mass_kg: 75}]
+  explicit: [{subjects}]
 """
+
+
+def independent_study(folder: Path, count: int) -> Path:
+    """The independent study (module docstring) of ``count`` subjects, 1.78 m + 1 cm each, written
+    into ``folder``."""
+    name = "independent" if count == 4 else f"independent_{count}"
+    subjects = ", ".join(f"{{height_m: {1.78 + 0.01 * k:.2f}, mass_kg: 75}}" for k in range(count))
+    path = folder / f"{name}.yaml"
+    path.write_text(INDEPENDENT.format(name=name, subjects=subjects))
+    return path
+
+
+def least_makespan(times: list[float]) -> float:
+    """The shortest finish (s) of jobs of ``times`` split over two workers, every split tried."""
+    total, best = sum(times), sum(times)
+    for mask in range(2 ** (len(times) - 1)):  # the last job stays on the first worker
+        first = sum(t for k, t in enumerate(times[:-1]) if mask >> k & 1) + times[-1]
+        best = min(best, max(first, total - first))
+    return best
 
 
 REPEATS = 3
@@ -117,7 +139,8 @@ def physical_bound() -> dict:
 
 
 def startup_bound(study: Path, serial_wall_s: float, cache: Path) -> dict:
-    """The start-up bound of ``study`` (module docstring), its NLP already in the store at ``cache``."""
+    """The start-up bound of ``study`` (module docstring), its NLP already in the store at ``cache``;
+    also F, the start-up that workers cannot share (s)."""
     env = _environment(str(cache))
     parent, worker = [], []
     with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as out:
@@ -130,13 +153,13 @@ def startup_bound(study: Path, serial_wall_s: float, cache: Path) -> dict:
                                                capture_output=True, text=True).stdout.split()[-1]))
     fixed = statistics.median(parent) + statistics.median(worker)
     return {"study": "start-up bound (independent)", "workers": 2, "parent start s": statistics.median(parent),
-            "worker start s": statistics.median(worker),
+            "worker start s": statistics.median(worker), "start-up s": fixed,
             "bound": serial_wall_s / (2 * (fixed + (serial_wall_s - fixed) / 2))}
 
 
-def _timed_run(study: Path, workers: int, cache: Path) -> dict:
+def _timed_run(study: Path, workers: int, cache: Path) -> tuple[dict, list[float]]:
     """``gaitstudy run`` in a fresh process (no NLP built yet: an empty store in ``cache``; workers
-    started by the run)."""
+    started by the run): its row and its job times (s)."""
     shutil.rmtree(cache / "nlp", ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as out:
         command = [sys.executable, "-c", "from gaitstudy.cli import app; app()", "run", str(study),
@@ -152,26 +175,30 @@ def _timed_run(study: Path, workers: int, cache: Path) -> dict:
         path[job.id] = times[job.id] + (path[job.guess] if job.guess else 0.0)
     return {"study": plan.study.name, "workers": workers, "jobs": len(plan.jobs),
             "solved": sum(s["success"] for s in summaries), "wall s": wall,
-            "sum of job times s": sum(times.values()), "critical path s": max(path.values())}
+            "sum of job times s": sum(times.values()), "critical path s": max(path.values())}, list(times.values())
 
 
-def _study_rows(study: Path, cache: Path) -> list[dict]:
+def _study_rows(study: Path, cache: Path) -> tuple[list[dict], list[float]]:
+    """The serial and the 2-worker row of ``study``, and the serial run's job times (s)."""
     _timed_run(study, 2, cache)  # compiles the point blocks into ``cache``
-    rows = [_timed_run(study, 1, cache), _timed_run(study, 2, cache)]
-    serial = rows[0]
+    (serial, times), (parallel, _) = _timed_run(study, 1, cache), _timed_run(study, 2, cache)
+    rows = [serial, parallel]
     for row in rows:
         row["efficiency"] = serial["wall s"] / (row["workers"] * row["wall s"])
         best = max(serial["wall s"] / row["workers"], serial["critical path s"])
         row["bound"] = serial["wall s"] / (row["workers"] * best)
     serial["overhead per job s"] = (serial["wall s"] - serial["sum of job times s"]) / serial["jobs"]
-    return rows
+    return rows, times
 
 
 def run() -> list[dict]:
     with tempfile.TemporaryDirectory(prefix="gaitstudy-bench-") as folder:
-        independent = Path(folder) / "independent.yaml"
-        independent.write_text(INDEPENDENT)
         cache = Path(folder) / "cache"
-        rows = _study_rows(smoke_study(), cache) + _study_rows(independent, cache)
-        startup = startup_bound(independent, rows[-2]["wall s"], cache)
+        rows = _study_rows(smoke_study(), cache)[0]
+        studies = [independent_study(Path(folder), count) for count in (4, 12)]
+        runs = [_study_rows(study, cache) for study in studies]
+        startup = startup_bound(studies[0], runs[0][0][0]["wall s"], cache)
+        for (serial, parallel), times in runs:
+            parallel["job-size bound"] = serial["wall s"] / (2 * (startup["start-up s"] + least_makespan(times)))
+            rows += [serial, parallel]
         return rows + [startup, physical_bound()]
