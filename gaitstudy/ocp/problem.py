@@ -27,8 +27,9 @@ DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's 
 # solved to the default tol 1e-8: with 1e-4 the first barrier problem's optimum lies far from it
 # (TTA1 from the able gait: 0.789 at mu 1e-4 against 0.729 at the end).  Measured at 60 points from
 # Winter-started able solutions of three subjects (1.65/60, 1.80/75, 1.90/90 m/kg): TTA1 84-166 ->
-# 59-104 iterations, 2.8-5.2 -> 1.5-3.7 s, the same optima; from the shipped reference 63-97 ->
-# 40-136.  (ocp.continuation's fine stage starts at its coarse stage's tol instead.)
+# 59-104 iterations, 2.8-5.2 -> 1.5-3.7 s, the same optima.  From the shipped reference (a tol 1e-4
+# solution) it is mixed: five subjects 1.55/50-1.95/100 took 131, 97, 83, 63, 52 iterations with 1e-4
+# and 188, 136, 51, 40, 52 with 1e-6.  (ocp.continuation's fine stage starts at its coarse tol.)
 WARM_START = {"mu_init": 1e-6, "bound_push": 1e-8, "bound_frac": 1e-8}
 
 
@@ -63,8 +64,8 @@ class SolverSettings:
     # IPOPT's tol (its own default).  With 1e-4 IPOPT stops while the barrier still holds many bounded
     # variables (excitations, activations) off their bounds: at 60 points from Winter's data, coarse
     # mesh first, 0.40119 at 1e-4, 0.39581 at 1e-5, 0.39524 at 1e-6, 0.39518 at 1e-7 and 1e-8 (56, 60,
-    # 72, 74, 74 iterations of the fine stage), and what looked like distinct local optima (0.40119,
-    # 0.40174, 0.40635) were such early stops.
+    # 72, 74, 74 iterations of the fine stage).  The other starts stopped 1-1.5 % high too: the chain
+    # coarse first 0.40174 -> 0.39573, Winter's data direct 0.40635 -> 0.40025 (``gaitstudy bench gait``).
     tol: float = 1e-8
     constraint_tol: float = 1e-4
     max_iter: int = 3000
