@@ -23,10 +23,10 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ..model import layout
 from ..model.gait2d import Gait2D
+from .periodic_spline import periodic_cubic
 from .problem import GaitProblem
 from .standing import solve_standing
 from .tracking import winter_data
@@ -223,7 +223,7 @@ def resample(traj: Trajectory, nodes: int, speed: float, half_cycle: bool = Fals
         X[0] -= traj.speed * traj.T * old[:-1]  # periodic once the forward motion is removed
 
         def spline(a):
-            return CubicSpline(old, np.hstack([a, a[:, :1]]), axis=1, bc_type="periodic")(new)
+            return periodic_cubic(old, np.hstack([a, a[:, :1]]), new, axis=1)
 
         X, U = spline(X), spline(U)
         X[0] += traj.speed * traj.T * new
@@ -272,7 +272,7 @@ def reference(model: Gait2D, problem: GaitProblem, speed: float) -> Trajectory:
     X[0] -= v_ref * T_ref * old[:-1]  # periodic once the forward motion is removed
 
     def spline(a):
-        return CubicSpline(old, np.hstack([a, a[:, :1]]), axis=1, bc_type="periodic")(phases)
+        return periodic_cubic(old, np.hstack([a, a[:, :1]]), phases, axis=1)
 
     X, U = spline(X)[:model.nx], spline(U_ref)
     rate = T_ref / T

@@ -15,7 +15,8 @@ from functools import lru_cache
 from importlib import resources
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+
+from .periodic_spline import periodic_cubic
 
 TRACKED = ("hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l", "knee_angle_l",
            "ankle_angle_l", "GRF_x_r", "GRF_y_r", "GRF_x_l", "GRF_y_l")
@@ -62,8 +63,7 @@ def winter_data(phases) -> TrackingData:
     for name in TRACKED:
         for column, out in ((f"{name}_mean_{_unit(name)}", mean), (f"{name}_sd_{_unit(name)}", sd)):
             values = cycle[column]
-            spline = CubicSpline(grid, np.append(values, values[0]), bc_type="periodic")
-            out.append(spline(np.mod(phases, 1.0)))
+            out.append(periodic_cubic(grid, np.append(values, values[0]), np.mod(phases, 1.0)))
     floors = np.array([GRF_SD_FLOOR_BW if n.startswith("GRF") else ANGLE_SD_FLOOR_RAD for n in TRACKED])
     return TrackingData(
         phases=phases,
