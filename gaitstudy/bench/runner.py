@@ -5,7 +5,8 @@ Three studies, each run with 1 and 2 workers from an empty folder (every job sol
   independent     4 ABLE jobs of near-identical subjects (1.78-1.81 m), no guess dependencies
   independent_12  the same with 12 subjects (1.78-1.89 m)
 
-  efficiency(n)    = T_1 / (n T_n)      T_n: wall time of ``gaitstudy run --jobs n`` in a fresh process
+  efficiency(n)    = T_1 / (n T_n)      T_n: wall time of ``gaitstudy run --jobs n`` in a fresh process,
+                                       the median of REPEATS runs (their range beside it)
   bound(n)         = T_1 / (n max(T_1 / n, critical path))   the best any schedule can do; the
                    critical path is the longest guess chain of job times in the serial run
   overhead per job = (T_1 - sum of job times) / jobs     (serial run: start-up and imports,
@@ -178,10 +179,23 @@ def _timed_run(study: Path, workers: int, cache: Path) -> tuple[dict, list[float
             "sum of job times s": sum(times.values()), "critical path s": max(path.values())}, list(times.values())
 
 
+def _median_run(runs: list[tuple[dict, list[float]]]) -> tuple[dict, list[float]]:
+    """The run of median wall time among ``runs`` (row, job times), its row with the range of walls."""
+    ordered = sorted(runs, key=lambda run: run[0]["wall s"])
+    row, times = ordered[len(ordered) // 2]
+    row["wall s range"] = f"{ordered[0][0]['wall s']:.2f}-{ordered[-1][0]['wall s']:.2f}"
+    return row, times
+
+
 def _study_rows(study: Path, cache: Path) -> tuple[list[dict], list[float]]:
-    """The serial and the 2-worker row of ``study``, and the serial run's job times (s)."""
+    """The serial and the 2-worker row of ``study`` (the median of REPEATS alternating runs: single runs
+    scatter by 10-20 % here), and that serial run's job times (s)."""
     _timed_run(study, 2, cache)  # compiles the point blocks into ``cache``
-    (serial, times), (parallel, _) = _timed_run(study, 1, cache), _timed_run(study, 2, cache)
+    runs: dict[int, list] = {1: [], 2: []}
+    for _ in range(REPEATS):
+        for workers in runs:
+            runs[workers].append(_timed_run(study, workers, cache))
+    (serial, times), (parallel, _) = _median_run(runs[1]), _median_run(runs[2])
     rows = [serial, parallel]
     for row in rows:
         row["efficiency"] = serial["wall s"] / (row["workers"] * row["wall s"])
