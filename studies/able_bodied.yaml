@@ -3,12 +3,15 @@
 # walking at 1.325 m/s: 60 collocation points over a full gait cycle, backward Euler, tracking of
 # Winter's normal data plus 10 x muscular effort (chapter III).  Solved from static standing through
 # the speed continuation 0.5 -> 0.9 -> 1.325 m/s on a coarse mesh of 10 points, then on the 60 points
-# (start.coarse_nodes: auto): 551 iterations, 6.0-6.5 s of solving on one core (7.3 s for the job with
-# its NLP builds, 8.2 s for `gaitstudy run`), objective 0.395727, every tracked signal within 1 SD of
-# Winter's mean on at least 53 of the 60 points (right hip flexion; the others 54-60).  With
-# coarse_nodes: off (the chain on 60 points throughout): 1229 iterations, 38-40 s, objective 0.396072.
-# Measured at the default IPOPT tol 1e-8 (2026-12-16); at the earlier 1e-4 IPOPT stopped early:
-# 506 iterations, 4.8 s, 0.40174, and off 857 iterations, 27 s, 0.40635 (which made
+# (start.coarse_nodes: auto): 941 iterations, 17.8 s for the job on one core (18.5 s for `gaitstudy
+# run`), objective 0.400254, every tracked signal within 1 SD of Winter's mean on at least 54 of the 60
+# points.  This subject's coarse chain ends in a poor coarse solution (objective 13.8-17.2 at 10
+# points, against 0.7-2.4 for its neighbours), which the 60-point solve then mends in 400 iterations;
+# which coarse solution a cold start finds changes with rounding-level changes of the code (before the
+# tracking spline of 2026-12-16: 551 iterations, 7.3 s, 0.395727).  Subjects of 1.76-1.84 m took
+# 4.8-8.7 s (ocp.continuation).  With coarse_nodes: off (the chain on 60 points throughout): 1019
+# iterations, 30 s, objective 0.400254.  At the IPOPT tol 1e-4 of before 2026-12-16 IPOPT stopped
+# early: 506 iterations, 4.8 s, 0.40174, and off 857 iterations, 27 s, 0.40635 (which made
 # gaitstudy/data/reference_gait.npz).
 name: able_bodied
 description: reference subject, able-bodied gait at 1.325 m/s (chapter III)

@@ -36,8 +36,12 @@ from .transcription import cycle_fraction
 # 734 -> 2049, 45 s; metabolic 896 -> 570, 6.7 s; the small subject 346 -> 406, 2.5 s; the half cycle
 # 550 -> 518, 3.3 s, direct 590, 8.6 s), so each figure above is one sample.  All of these at IPOPT
 # tol 1e-4, the default until 2026-12-16, whose objectives are early stops (SolverSettings.tol).  At
-# tol 1e-8 (``gaitstudy bench gait``): from Winter's data 444 -> 327 iterations, 13.6-15.7 -> 3.0-4.3
-# s, objective 0.400253 -> 0.395181; the chain 1229 -> 551, 38-40 -> 6.0-6.5 s, 0.396072 -> 0.395727.
+# tol 1e-8 (``gaitstudy bench gait``): from Winter's data 690 -> 320 iterations, 21.6-21.9 -> 3.5 s,
+# objective 0.400253 -> 0.395181; the chain 1019 -> 941, 29.9 -> 14.8-15.0 s, 0.400254 both (its coarse
+# chain ends poorly, objective 13.8 at 0.5 m/s; before the tracking spline of 2026-12-16, 551
+# iterations, 6.0-6.5 s).  The chain for six subjects (1.76-1.84 m, 70-75 kg) with 10 coarse points:
+# 4.8-8.7 s for five, 15.4 s for the one whose coarse chain ended poorly; with 12 points 7.5-10 s for
+# five and 23.2 s for one.
 COARSE_POINTS_PER_CYCLE = 10
 COARSE_RATIO = 3
 # The coarse stage only makes the fine stage's start, so it stops at IPOPT tol COARSE_TOL at the finest
