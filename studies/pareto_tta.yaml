@@ -4,15 +4,17 @@
 # from the able-bodied gait. Our asymmetry term is eq 3.3 in N^2 m^2 s, so the useful weights are
 # smaller than the dissertation's; the sweep spans the knee of the front. `gaitstudy report` draws
 # each term against w and marks dominated points.
+# Run whole at the default IPOPT tol 1e-8 (2026-12-16, one core, 5.5 min; ABLE 122 s of it): against
+# w = 0 (TTA1, objective 0.732242), J1 = tracking + 10 effort rises by 0.7, 2.2, 5.9, 11.7 and 19.1 %
+# while the asymmetry falls by 46, 68, 86, 95 and 98.7 % for w = 1e-4 ... 1e-2; at tol 1e-4 the same
+# percentages to within 0.4 points (objectives 0.4-0.8 % higher).  Chapter III: asymmetry -70 % for
+# +11 % in J1 (TTA2) and +33 % for TTA3 (its weights are in other units).
 name: pareto_tta
 description: chapter III Pareto front of effort/tracking against joint-moment asymmetry (TTA)
 task: gait
 options:
   model: {preset: gait2d}
-  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
-  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
-  # has not been run at it yet.
-  solver: {preset: default, tol: 1.0e-4}
+  solver: {preset: default}
   problem:
     nodes: 60
     cycle: full
@@ -36,3 +38,9 @@ factors:
     values: [0.0, 0.0001, 0.0003, 0.001, 0.003, 0.01]
     chain: true
 reference: ABLE
+# At IPOPT tol 1e-8 the w = 0.0003 step cycles without second-order corrections (max_soc 0: the
+# constraint violation falls from 7e-2 to 2e-3 and jumps back every 100 iterations at mu 2e-6) and
+# ends at 3000 iterations; with max_soc 4 it solves in 118 iterations (0.775499).  max_soc 0 stays
+# the default: on the default paths 4 is slower (the chain from standing 15 -> 32 s, TTA1 warm 1.7 ->
+# 2.2 s, from the reference 1.2 -> 2.0 s).
+retry: [{solver: {max_soc: 4}}]
