@@ -78,7 +78,7 @@ def mesh_stages(problem: GaitProblem, coarse: Optional[int]) -> tuple[GaitProble
     return mesh, warm_settings(problem, mu_init=tol)
 
 
-def warm_settings(problem: GaitProblem, mu_init: float = WARM_START["mu_init"]) -> GaitProblem:
+def warm_settings(problem: GaitProblem, mu_init: float) -> GaitProblem:
     """``problem`` with WARM_START (its mu_init replaced by ``mu_init``) for the IPOPT fields it
     leaves at IPOPT's defaults (None)."""
     solver = problem.solver

@@ -33,7 +33,7 @@ def test_auto_leaves_the_torque_driven_model_problems_without_tracking_and_solut
 
 def test_the_fine_step_gets_the_warm_start_settings_the_problem_leaves_unset():
     problem = GaitProblem(solver=SolverSettings(mu_init=1e-3))
-    solver = warm_settings(problem).solver
+    solver = warm_settings(problem, mu_init=COARSE_TOL).solver
     assert solver.mu_init == 1e-3
     assert (solver.bound_push, solver.bound_frac) == (WARM_START["bound_push"], WARM_START["bound_frac"])
 
