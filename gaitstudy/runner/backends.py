@@ -59,7 +59,10 @@ class LocalBackend:
 
     def __init__(self, workers: int):
         self.workers = workers
-        self.executor = self._executor()
+        # Not cut short by a signal either: the first call imports joblib (asyncio, ssl), and a signal
+        # raised inside that import surfaced as a TypeError instead of Interrupted (seen with SIGTERM).
+        with interrupt.deferred():
+            self.executor = self._executor()
 
     def _executor(self):
         """loky's reusable executor; after a worker died it hands out a fresh one."""

@@ -29,3 +29,27 @@ def test_a_worker_that_keeps_400_mb_is_not_restarted():
         assert first == grown == after
     finally:
         backend.close(cancel=True)
+
+
+def test_a_signal_while_the_local_backend_starts_is_raised_after_it(monkeypatch):
+    """The executor's creation (joblib's first import) finishes; the signal is raised at its end."""
+    import signal
+
+    from gaitstudy import interrupt
+
+    made = []
+
+    def executor(self):
+        os.kill(os.getpid(), signal.SIGTERM)
+        made.append(self.workers)
+        return "executor"
+
+    monkeypatch.setattr(LocalBackend, "_executor", executor)
+    with interrupt.handling():
+        try:
+            LocalBackend(2)
+        except interrupt.Interrupted as exc:
+            assert exc.signum == signal.SIGTERM
+        else:
+            raise AssertionError("the signal was not raised")
+    assert made == [2]
