@@ -5,7 +5,7 @@
   output_folder: able/run1          # results folder under --out (default: the name); cannot escape it
   task: gait                        # gait | reaching | pendulum_swingup | muscle_pendulum
   options: {...}                    # the task's options shared by all jobs (gait: model, problem,
-                                    # solver, start); checked by the task before anything runs
+                                    # solver, start, accept); checked by the task before anything runs
   subjects: {count: 10, seed: 1, mass_kg: {mean: 75, sd: 10}, bmi_kg_per_m2: {mean: 23, sd: 2.7},
              muscle_sd: 0.05}       # or  subjects: {explicit: [{height_m: 1.8, mass_kg: 75}]}
   factors:                          # multiplied in order (full factorial) unless zipped

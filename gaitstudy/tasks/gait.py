@@ -1,9 +1,10 @@
 """The gait task: one predictive gait simulation of one subject (chapters III-V).
 
-Options: the sections model, problem, solver and start of
+Options: the sections model, problem, solver, start and accept of
 :class:`gaitstudy.tasks.options.gait.GaitOptions` (their field descriptions are the reference; every
 default is that of gaitstudy.model.parameters and gaitstudy.ocp.problem).  ``start`` is used only when
-the job has no guess job.  The subject (height, mass, muscle factors) comes from the job spec.
+the job has no guess job.  ``accept`` can reject a solve IPOPT calls optimal (:func:`rejection`): the
+job is then a failed result.  The subject (height, mass, muscle factors) comes from the job spec.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from ..ocp.solution import Solution
 from ..ocp.solve import solve_gait
 from .base import JobResult, TaskError
 from .options import parse
-from .options.gait import GaitOptions
+from .options.gait import AcceptOptions, GaitOptions
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,7 @@ class GaitJob:
     guess: str
     speeds: tuple
     coarse_nodes: Union[str, int]  # 'auto', 'off' or a number of points (StartOptions.coarse_nodes)
+    accept: AcceptOptions
 
 
 def prepare(options: dict, subject: Optional[dict]) -> GaitJob:
@@ -38,7 +40,7 @@ def prepare(options: dict, subject: Optional[dict]) -> GaitJob:
     the option; a subject the model refuses is a TaskError naming 'subject')."""
     opts = parse(GaitOptions, options)
     return GaitJob(subject_parameters(opts, subject), opts.gait_problem(), opts.start.guess, opts.start.speeds,
-                   opts.start.coarse_nodes)
+                   opts.start.coarse_nodes, opts.accept)
 
 
 def subject_parameters(opts: GaitOptions, subject: Optional[dict]) -> ModelParameters:
@@ -77,18 +79,39 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     else:
         chain, start = start_chain(model, job.problem, job.guess, job.speeds, seed, random_start, job.coarse_nodes)
     sol = chain[-1]
+    rejected = rejection(sol, job.accept) if sol.success else None
+    success = sol.success and rejected is None
+    attempt = {"start": start, "chain": [{"speed_m_per_s": s.speed_m_per_s, "nodes": s.nodes, "status": s.status,
+                                          "iterations": s.iterations, "wall_time_s": s.wall_time_s,
+                                          "hessian": s.problem["solver"]["hessian"]}
+                                         for s in chain]}
+    if rejected is not None:
+        attempt["rejected"] = rejected
     return JobResult(
-        status=sol.status, success=sol.success, iterations=sum(s.iterations for s in chain),
+        status=f"rejected: {rejected['criterion']}" if rejected else sol.status, success=success,
+        iterations=sum(s.iterations for s in chain),
         wall_time_s=sum(s.wall_time_s for s in chain), objective=sol.objective, terms=dict(sol.terms),
-        weights=dict(sol.weights), outcomes=gait_outcomes(sol) if sol.success else {},
-        attempts=[{"start": start, "chain": [{"speed_m_per_s": s.speed_m_per_s, "nodes": s.nodes, "status": s.status,
-                                              "iterations": s.iterations, "wall_time_s": s.wall_time_s,
-                                              "hessian": s.problem["solver"]["hessian"]}
-                                             for s in chain]}],
+        weights=dict(sol.weights), outcomes=gait_outcomes(sol) if success else {},
+        attempts=[attempt],
         solver={"ipopt_options": SolverSettings(**sol.problem["solver"]).ipopt_options(),  # of the last step
                 "nodes": job.problem.nodes,
                 "scheme": job.problem.scheme, "cycle": job.problem.cycle},
         save=sol.save)
+
+
+def rejection(sol: Solution, accept: AcceptOptions) -> Optional[dict]:
+    """None if ``sol`` meets every criterion of ``accept``, else the first it fails: {criterion,
+    value, limit} (and the signal, for min_within_sd: the tracked signal with the lowest fraction of
+    points within 1 SD of Winter's mean, outcomes.within_sd)."""
+    if accept.min_within_sd is not None:
+        fractions = {k: v for k, v in outcomes.within_sd(sol).items() if k != "duration"}
+        worst = min(fractions, key=fractions.get)
+        if fractions[worst] < accept.min_within_sd:
+            return {"criterion": "min_within_sd", "value": fractions[worst], "limit": accept.min_within_sd,
+                    "signal": worst}
+    if accept.max_objective is not None and not sol.objective <= accept.max_objective:
+        return {"criterion": "max_objective", "value": sol.objective, "limit": accept.max_objective}
+    return None
 
 
 def gait_outcomes(sol: Solution) -> dict:

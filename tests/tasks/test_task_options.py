@@ -158,6 +158,10 @@ GAIT_BAD = [
     ({"start": {"coarse_nodes": 60}}, "options.start.coarse_nodes"),  # not below problem.nodes
     ({"problem": {"weights": {"tracking": 1.0, "asymmetry": 1.0}}, "start": {"coarse_nodes": 11}},
      "options.start.coarse_nodes"),
+    ({"accept": {"min_within_sd": 1.5}}, "options.accept.min_within_sd"),
+    ({"accept": {"min_within_sd": "most"}}, "options.accept.min_within_sd"),
+    ({"accept": {"max_objective": float("nan")}}, "options.accept.max_objective"),
+    ({"accept": {"within_sd": 0.5}}, "options.accept.within_sd"),
 ]
 
 
@@ -190,6 +194,9 @@ OTHER_BAD = [
     (MuscleOptions, {"max_open_loop_input": 0}, "options.max_open_loop_input"),
     (MuscleOptions, {"initial_guess": "swing"}, "options.initial_guess"),
     (MuscleOptions, {"sigmas": [1]}, "options.sigmas"),
+
+
+    (NoisyGaitOptions, {"accept": {"min_within_sd": 0.5}}, "options.accept"),  # noisy_gait checks no acceptance
 ]
 
 

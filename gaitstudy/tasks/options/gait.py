@@ -1,4 +1,4 @@
-"""Options of the gait task (:class:`GaitOptions`): sections model, problem, solver and start.
+"""Options of the gait task (:class:`GaitOptions`): sections model, problem, solver, start and accept.
 
 Every default is read from the dataclass the section builds (``gaitstudy.model.parameters``,
 ``gaitstudy.ocp.problem``), so it is stated once.  The subject (height, mass, muscle factors) is not
@@ -240,6 +240,18 @@ class StartOptions(Section):
         raise ValueError(f"expected auto, off or an integer of at least 4, got {value!r}")
 
 
+class AcceptOptions(Section):
+    """When a solve that IPOPT ends as optimal counts as a success: IPOPT finds a local optimum, and a
+    cold start can end in a poor one (a chain from standing that reaches a non-gait).  A rejected
+    solve is a failed result (status 'rejected: <criterion>'), so the study's ``retry`` changes are
+    tried and the jobs warm-started from it follow ``on_guess_failure``."""
+
+    min_within_sd: Optional[Number] = Field(
+        None, ge=0, le=1, description="every tracked signal (joint angles, GRF) within 1 SD of Winter's mean over "
+                                      "at least this fraction of the cycle, 0..1; null: no check")
+    max_objective: Optional[Number] = Field(None, description="the objective at most this; null: no check")
+
+
 @register
 class GaitOptions(Section):
     """Options of the gait task.  All fields are optional."""
@@ -248,8 +260,9 @@ class GaitOptions(Section):
     problem: ProblemOptions = Field(default_factory=ProblemOptions)
     solver: SolverOptions = Field(default_factory=SolverOptions)
     start: StartOptions = Field(default_factory=StartOptions)
+    accept: AcceptOptions = Field(default_factory=AcceptOptions)
 
-    @field_validator("model", "problem", "solver", "start", mode="before")
+    @field_validator("model", "problem", "solver", "start", "accept", mode="before")
     @classmethod
     def _empty(cls, value):
         return _none_is_empty(value)

@@ -15,7 +15,7 @@ from pydantic import Field, field_validator, model_validator
 
 from ...model import layout
 from . import Integer, NonNegative, RuleError, Section, register
-from .gait import GaitOptions
+from .gait import AcceptOptions, GaitOptions
 
 DISTRIBUTIONS = ("uniform", "gaussian")
 FEEDBACK = ("shared", "none")
@@ -73,6 +73,8 @@ class NoisyGaitOptions(GaitOptions):
             raise RuleError(("problem", "effort_of"), "the noisy series squares the controls (excitations)")
         if problem.upper_bounds:
             raise RuleError(("problem", "upper_bounds"), "the noisy series takes weighted terms only")
+        if self.accept != AcceptOptions():
+            raise RuleError(("accept",), "the noisy_gait task applies no acceptance check (task gait does)")
         points = self.noise.cycles * problem.nodes
         if points > MAX_SERIES_POINTS:
             raise RuleError(("noise", "cycles"), f"cycles x nodes = {self.noise.cycles} x {problem.nodes} "
