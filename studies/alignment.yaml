@@ -16,8 +16,8 @@
 # hip angle is within 1 SD over 97-100 % of the cycle, knee flexion -64 deg, 2.2-2.5 J/kg/m.
 #
 # Conditions (Table III, the sagittal part): ABLE, solved for each subject from static standing through
-# the speed continuation 0.5 -> 1.0 m/s (section 4.2.3: "from a standing initial guess for each virtual
-# subject"; `start: {guess: reference}` reached the same optimum in about the same time); TTA/REF (right
+# the speed continuation 0.5 -> 1.0 m/s on the 10-point coarse mesh, then on the 60 points (section
+# 4.2.3: "from a standing initial guess for each virtual subject"; ocp.continuation); TTA/REF (right
 # transtibial prosthesis, chapter III's 600 N m/rad and 15 N m s/rad ankle) warm-started from the
 # subject's ABLE; flexion FLE1/FLE2 (5/10 deg) and extension EXT1/EXT2 (-5/-10 deg) of the socket,
 # applied at the knee as chapter IV does; and the sagittal analogue of the translation conditions,
@@ -27,6 +27,20 @@
 # chained optima equal the direct ones to within 4e-5 in the objective (IPOPT tol 1e-4) and the direct
 # starts took fewer iterations in 6 of 8 (median 88 against 105); direct starts also let a subject's
 # eight misaligned conditions run in parallel.  Reference of the post-hoc tests: TTA/REF.
+#
+# Run whole at IPOPT tol 1e-8 (the default since 2026-12-16; 2026-12-16, `gaitstudy run
+# studies/alignment.yaml --jobs 2`, 2 cores): 200 of 200 solved in 12 min 55 s wall (the first run at tol
+# 1e-4, direct chain on 60 points: 17 min 22 s), job times 1534 s in all; ABLE median 9.6 s (5.8-26.1
+# s, 741 iterations), the TTA conditions median 5.7 s (2.8-91.4 s, 160 iterations).  One job, subject 12
+# POS1, ended at 3000 iterations with second-order corrections off and solved in its first retry
+# (max_soc 4: 192 iterations in a separate test, 0.944686).  Against the tol 1e-4 run the prosthetic-side
+# outcomes moved by at most 0.2 deg, 0.08 BW and 0.12 J/kg/m (every cost 0.09-0.12 lower), with the same
+# significance pattern.  The ABLE optima from standing equal those from Winter's data (`start: {guess:
+# winter, speeds: []}`, 4.9 s median) to 4 digits for 14 of 20 subjects; Winter's are 0.05-6.4 % lower
+# for 5 and standing's 0.9 % lower for one.  Their worst tracked signal is within 1 SD of Winter's mean
+# over 52-92 % of the cycle, so `accept: {min_within_sd: 0.4}` on ABLE refuses a chain that ends in a
+# non-gait (a 1.90 m, 90 kg subject once reached 0.35 at objective 9.93) without refusing these; its
+# retries solve again with corrections, then from Winter's data.
 #
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
@@ -50,19 +64,14 @@ description: chapter IV sagittal prosthesis alignment, 20 virtual subjects x 10 
 task: gait
 options:
   model: {preset: gait2d}
-  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
-  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
-  # has not been run at it yet.
-  solver: {preset: default, tol: 1.0e-4}
+  solver: {preset: default}
   problem:
     nodes: 60
     scheme: backward_euler
     cycle: full
     speed_m_per_s: 1.0
     weights: {tracking: 1.0, effort: 10.0}
-  # coarse_nodes off: the figures above come from the chain on the problem's points; the coarse
-  # first stage of a cold start (start.coarse_nodes: auto, the default) was not run on this study.
-  start: {guess: standing, speeds: [0.5], coarse_nodes: off}
+  start: {guess: standing, speeds: [0.5]}
 subjects:
   count: 20
   seed: 4
@@ -73,6 +82,7 @@ factors:
   - name: model
     levels:
       - name: ABLE
+        options: {accept: {min_within_sd: 0.4}}
       - name: TTA
         options: {model: {prosthesis: {side: right}}}
         guess: ABLE
@@ -89,3 +99,6 @@ factors:
       - {name: POS1, options: {model: {prosthesis: {alignment_translation_mm: -5}}}, guess: REF}
       - {name: POS2, options: {model: {prosthesis: {alignment_translation_mm: -20}}}, guess: REF}
 reference: TTA/REF
+retry:
+  - {solver: {max_soc: 4}}
+  - {solver: {max_soc: 4}, start: {guess: winter, speeds: []}}
