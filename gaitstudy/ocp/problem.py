@@ -75,6 +75,13 @@ class SolverSettings:
     # times faster, on the same iterates (measured: 60 points from Winter's data, 218 -> 10.7 ms per
     # factorisation; 30 points, half cycle, from a random gait, 41.6 -> 8.8 ms).
     mumps_permuting_scaling: int = 0
+    # MUMPS's working space beyond its own estimate, in % (IPOPT mumps_mem_percent; IPOPT's default
+    # 1000).  At 100 the iterates are the same and an iteration is cheaper: IPOPT's system time in the
+    # linear solves falls from 0.66 s to 0.02 s on the 60-point fine stage from Winter's data (122
+    # iterations), and the default paths (Winter coarse first, the chain, from the reference, TTA1 warm,
+    # two small subjects from the reference) took 26.2-28.1 s against 32.1-32.2 s, iteration for
+    # iteration the same.  At 20 TTA1 warm took 84 iterations instead of 81.
+    mumps_mem_percent: int = 100
     # A constant constraint regularisation: IPOPT otherwise spends most factorisations on inertia
     # corrections (standing -> 0.5 m/s: 1247 -> 488 iterations, 53 -> 21 s).
     perturb_always_cd: bool = True
@@ -122,6 +129,7 @@ class SolverSettings:
             "ipopt.hessian_approximation": self.hessian,
             "ipopt.mumps_pivot_order": self.mumps_pivot_order,
             "ipopt.mumps_permuting_scaling": self.mumps_permuting_scaling,
+            "ipopt.mumps_mem_percent": self.mumps_mem_percent,
             "ipopt.perturb_always_cd": "yes" if self.perturb_always_cd else "no",
             "ipopt.max_soc": self.max_soc,
             "ipopt.print_level": self.print_level,

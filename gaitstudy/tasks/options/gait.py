@@ -200,6 +200,8 @@ class SolverOptions(_Part):
                                        description="MUMPS ordering 0..7 (5: METIS, 7: automatic)")
     mumps_permuting_scaling: Integer = Field(_SOLVER.mumps_permuting_scaling, ge=0, le=7,
                                              description="MUMPS permuting scaling 0..7 (0: off, 7: automatic)")
+    mumps_mem_percent: Integer = Field(_SOLVER.mumps_mem_percent, ge=0, le=10000,
+                                       description="MUMPS working space beyond its estimate, % (IPOPT's default 1000)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
