@@ -41,7 +41,9 @@ from .transcription import cycle_fraction
 # chain ends poorly, objective 13.8 at 0.5 m/s; before the tracking spline of 2026-12-16, 551
 # iterations, 6.0-6.5 s).  The chain for six subjects (1.76-1.84 m, 70-75 kg) with 10 coarse points:
 # 4.8-8.7 s for five, 15.4 s for the one whose coarse chain ended poorly; with 12 points 7.5-10 s for
-# five and 23.2 s for one.
+# five and 23.2 s for one.  On the next machine (2026-12-16 evening, MUMPS working space 100 %): from
+# Winter's data 543 -> 318 iterations, 16.0 -> 4.3-4.6 s, 0.400254 -> 0.395181; the chain 979 -> 677,
+# 28.8 -> 9.2-9.4 s, 0.400254 -> 0.396072 (its coarse chain ends well there).
 COARSE_POINTS_PER_CYCLE = 10
 COARSE_RATIO = 3
 # The coarse stage only makes the fine stage's start, so it stops at IPOPT tol COARSE_TOL at the finest
