@@ -58,6 +58,14 @@ def within_sd(sol: Solution) -> dict[str, float]:
     return out
 
 
+def worst_within_sd(sol: Solution) -> tuple[str, float]:
+    """The tracked signal with the lowest fraction of points within one SD of Winter's mean
+    (:func:`within_sd`, the duration check left out), and that fraction."""
+    fractions = {k: v for k, v in within_sd(sol).items() if k != "duration"}
+    worst = min(fractions, key=fractions.get)
+    return worst, fractions[worst]
+
+
 def asymmetry(sol: Solution) -> float:
     """Eq 3.3 for a full cycle with an even number of points (objectives.asymmetry on the signals)."""
     return float(objectives.asymmetry(ca.DM(sol.signals["joint_moments"]), sol.T / sol.nodes))

@@ -37,7 +37,7 @@ from ..ocp.problem import WARM_START, GaitProblem
 from ..ocp.solution import Solution
 from ..ocp.solve import solve_gait
 from ..ocp.standing import solve_standing
-from ..outcomes import within_sd
+from ..outcomes import worst_within_sd
 
 SPEEDS = (0.5, 0.9)
 EVALUATIONS = {"f": "nlp_f", "grad": "nlp_grad_f", "g": "nlp_g", "jac": "nlp_jac_g", "hess": "nlp_hess_l"}
@@ -54,8 +54,7 @@ def split(stats: dict, wall_s: float) -> dict:
 
 
 def _row(case: str, hessian: str, sol, setup_s: float = 0.0) -> dict:
-    fit = within_sd(sol)
-    worst = min(v for k, v in fit.items() if k != "duration")
+    _, worst = worst_within_sd(sol)
     return {"case": case, "hessian": hessian, "status": sol.status, "iterations": sol.iterations,
             "solve s": sol.wall_time_s, "setup s": setup_s, "objective": sol.objective,
             "worst within 1 SD": worst, **split(sol.stats, sol.wall_time_s)}

@@ -45,9 +45,10 @@ def write_summary_csv(plan: Plan, store: ResultStore) -> None:
     rest = [c for c in columns if c not in head and c not in terms]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow([*head, *terms, *rest])
+    order = [*head, *terms, *rest]
+    writer.writerow(order)
     for row in rows:
-        writer.writerow([_cell(row.get(c)) for c in (*head, *terms, *rest)])
+        writer.writerow([_cell(row.get(c)) for c in order])
     write_atomic(store.root / "summary.csv", buffer.getvalue())
 
 

@@ -101,14 +101,11 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
 
 def rejection(sol: Solution, accept: AcceptOptions) -> Optional[dict]:
     """None if ``sol`` meets every criterion of ``accept``, else the first it fails: {criterion,
-    value, limit} (and the signal, for min_within_sd: the tracked signal with the lowest fraction of
-    points within 1 SD of Winter's mean, outcomes.within_sd)."""
+    value, limit} (and the signal, for min_within_sd: outcomes.worst_within_sd)."""
     if accept.min_within_sd is not None:
-        fractions = {k: v for k, v in outcomes.within_sd(sol).items() if k != "duration"}
-        worst = min(fractions, key=fractions.get)
-        if fractions[worst] < accept.min_within_sd:
-            return {"criterion": "min_within_sd", "value": fractions[worst], "limit": accept.min_within_sd,
-                    "signal": worst}
+        signal, fraction = outcomes.worst_within_sd(sol)
+        if fraction < accept.min_within_sd:
+            return {"criterion": "min_within_sd", "value": fraction, "limit": accept.min_within_sd, "signal": signal}
     if accept.max_objective is not None and not sol.objective <= accept.max_objective:
         return {"criterion": "max_objective", "value": sol.objective, "limit": accept.max_objective}
     return None

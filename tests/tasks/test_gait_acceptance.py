@@ -3,8 +3,6 @@
 report counts it; the criteria are checked against an independent computation from the stored
 trajectory."""
 
-import textwrap
-
 import numpy as np
 import pytest
 
@@ -68,7 +66,7 @@ def test_the_rejection_record_matches_the_solution(jobs):
 
 def test_without_a_retry_the_job_fails_with_the_rejection_as_status(tmp_path):
     study = tmp_path / "s.yaml"
-    study.write_text(textwrap.dedent(STUDY).replace("retry: [{accept: {min_within_sd: null, max_objective: null}}]\n", ""))
+    study.write_text(STUDY.replace("retry: [{accept: {min_within_sd: null, max_objective: null}}]\n", ""))
     job = next(j for j in load_plan(study, tmp_path / "out").jobs if j.condition == "SD")
     summary, trajectory = run_job(job.spec, None)
     assert summary["status"] == "rejected: min_within_sd" and summary["success"] is False

@@ -194,8 +194,6 @@ OTHER_BAD = [
     (MuscleOptions, {"max_open_loop_input": 0}, "options.max_open_loop_input"),
     (MuscleOptions, {"initial_guess": "swing"}, "options.initial_guess"),
     (MuscleOptions, {"sigmas": [1]}, "options.sigmas"),
-
-
     (NoisyGaitOptions, {"accept": {"min_within_sd": 0.5}}, "options.accept"),  # noisy_gait checks no acceptance
 ]
 
