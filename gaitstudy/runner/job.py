@@ -4,7 +4,9 @@
                      objective is kept.  Otherwise one solve from the guess job's trajectory (if any)
                      or the task's own start.
   retry:             when no attempt succeeded, each change in turn is merged into the options and
-                     solved again, until one succeeds.
+                     solved again, until one succeeds.  A retry whose solve options equal those of
+                     the start or of an earlier retry (``Task.solve_options``: a start change, say, for
+                     a job warm-started from its guess job) is not solved again but listed as skipped.
 Every attempt is recorded.  An exception inside a task becomes a failed result whose status names it;
 a signal (gaitstudy.interrupt) is not a failure: the job raises Interrupted and leaves no result.
 The trajectory travels back as bytes, so workers need no shared file system (dask clusters).
@@ -77,10 +79,20 @@ def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
         else:
             plan = [("start", options, seed, guess_path, False)]
         results = [(label, _attempt(spec, opts, s, g, r)) for label, opts, s, g, r in plan]
+        task = task_module(spec["task"])
+        solved = {} if spec["multistart"] > 0 else {"start": task.solve_options(options, guess is not None)}
+        skipped = []
         for k, change in enumerate(spec["retry"]):
             if any(r.success for _, r in results):
                 break
-            results.append((f"retry {k + 1}", _attempt(spec, merge(options, change), seed, guess_path, False)))
+            label, retry_options = f"retry {k + 1}", merge(options, change)
+            solve_options = task.solve_options(retry_options, guess is not None)
+            same = next((earlier for earlier, o in solved.items() if o == solve_options), None)
+            if same is not None:
+                skipped.append({"label": label, "same_as": same})
+                continue
+            solved[label] = solve_options
+            results.append((label, _attempt(spec, retry_options, seed, guess_path, False)))
         succeeded = [i for i, (_, r) in enumerate(results) if r.success]
         chosen = min(succeeded, key=lambda i: results[i][1].objective) if succeeded else len(results) - 1
         best = results[chosen][1]
@@ -97,6 +109,7 @@ def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
         "wall_time_s": time.perf_counter() - started, "objective": best.objective,
         "terms": best.terms, "weights": best.weights, "outcomes": best.outcomes, "solver": best.solver,
         "attempts": [_record(label, r) for label, r in results], "chosen_attempt": chosen,
+        "skipped_retries": skipped,
         "versions": versions(),
     }
     return summary, trajectory

@@ -21,13 +21,20 @@ from .options.reaching import ReachingOptions
 @dataclass(frozen=True)
 class Task:
     """A task: ``options`` its options model; ``module``/``function`` name its solve function;
-    ``subjects``: whether a job carries a virtual subject."""
+    ``subjects``: whether a job carries a virtual subject; ``unused_with_guess``: the top-level option
+    sections a solve from a guess job's trajectory does not read."""
 
     name: str
     options: type[BaseModel]
     module: str
     function: str
     subjects: bool = False
+    unused_with_guess: tuple[str, ...] = ()
+
+    def solve_options(self, options: dict, from_guess: bool) -> dict:
+        """The part of ``options`` a solve reads (without ``unused_with_guess`` when ``from_guess``):
+        two attempts with equal solve options are the same solve."""
+        return {k: v for k, v in options.items() if not (from_guess and k in self.unused_with_guess)}
 
     def validate(self, options: Any, subject: Optional[dict] = None) -> BaseModel:
         """The parsed options; OptionsError (a TaskError) names the field, TaskError a subject the task
@@ -44,8 +51,8 @@ class Task:
 
 
 TASKS = {task.name: task for task in (
-    Task("gait", GaitOptions, "gait", "solve", subjects=True),
-    Task("noisy_gait", NoisyGaitOptions, "noisy_gait", "solve", subjects=True),
+    Task("gait", GaitOptions, "gait", "solve", subjects=True, unused_with_guess=("start",)),
+    Task("noisy_gait", NoisyGaitOptions, "noisy_gait", "solve", subjects=True, unused_with_guess=("start",)),
     Task("reaching", ReachingOptions, "reaching", "solve"),
     Task("pendulum_swingup", SwingupOptions, "pendulum", "solve_swingup"),
     Task("muscle_pendulum", MuscleOptions, "pendulum", "solve_muscle_pendulum"),

@@ -69,6 +69,24 @@ def test_retry_policy_records_every_attempt(tmp_path):
     assert trajectory[:2] == b"PK"  # the last iterate is kept for inspection (npz = zip)
 
 
+def test_a_retry_that_repeats_an_earlier_solve_is_skipped(tmp_path):
+    """retry 1 equals the start; retry 3 differs from retry 2 only in start, which the TTA job, warm-started
+    from its guess job, does not read: both are listed as skipped, not solved again."""
+    study = tmp_path / "retry.yaml"
+    study.write_text(STUDY.replace("{policy}", "skip") + "retry: [{solver: {max_iter: 2}}, {solver: {max_iter: 3}},\n"
+                     "        {solver: {max_iter: 3}, start: {guess: standing}}]\n")
+    able, tta = load_plan(study, tmp_path / "out").jobs
+    able_summary, trajectory = run_job(able.spec, None)
+    assert [a["label"] for a in able_summary["attempts"]] == ["start", "retry 2", "retry 3"]
+    assert able_summary["attempts"][2]["detail"][0]["start"].startswith("standing")
+    assert able_summary["skipped_retries"] == [{"label": "retry 1", "same_as": "start"}]
+    tta_summary, _ = run_job(tta.spec, trajectory)
+    assert [a["label"] for a in tta_summary["attempts"]] == ["start", "retry 2"]
+    assert tta_summary["skipped_retries"] == [{"label": "retry 1", "same_as": "start"},
+                                              {"label": "retry 3", "same_as": "retry 2"}]
+    assert tta_summary["iterations"] == 2 + 3 and tta_summary["chosen_attempt"] == 1
+
+
 def test_crash_inside_a_task_is_a_failed_result(tmp_path):
     study = tmp_path / "s.yaml"
     study.write_text(STUDY.replace("{policy}", "skip"))
