@@ -8,20 +8,24 @@
 # 0.1 N m, and so on up to 100 N m; a level that fails ends the chain (on_guess_failure: skip).
 # Outcomes: swing clearance (mean and extremes over the 10 swings, scuff fraction), gains, objective;
 # report figure foot_clearance: heel and toe height curves per amplitude (figure 44).
-# Measured (2026-12-15, 2 cores shared with other runs): 9 of 9 solved in 59 min (50 and 100 N m:
-# 1529 and 2925 iterations, 53 min of it; the others 11-155 s).  Lowest mid-swing clearance 0.83 mm
-# without noise (the text: exactly zero); the highest swing grows with the amplitude (1.7, 6.5, 11,
-# 35 mm at 1, 5, 10, 20 N m) but the mean does not: from 5 N m on 30-70 % of the swings scuff the
-# ground (all at 50 and 100 N m), where the text finds the clearance growing.
+# Measured at IPOPT's tol 1e-4 (2026-12-15, 2 cores shared with other runs): 9 of 9 solved in 59 min
+# (50 and 100 N m: 1529 and 2925 iterations, 53 min of it; the others 11-155 s).  Lowest mid-swing
+# clearance 0.83 mm without noise (the text: exactly zero); the highest swing grows with the amplitude
+# (1.7, 6.5, 11, 35 mm at 1, 5, 10, 20 N m) but the mean does not: from 5 N m on 30-70 % of the swings
+# scuff the ground (all at 50 and 100 N m), where the text finds the clearance growing.
+# Measured at the default tol 1e-8 (2026-12-16, `gaitstudy run` --jobs 1, the other core busy): 9 of 9
+# solved in 2 min 4 s (the deterministic start 1651 iterations, 24 s; 100 N m 195 iterations, 37 s;
+# the others 23-144 iterations, 3-28 s).  Lowest mid-swing clearance 0.91 mm without noise; the
+# highest swing 1.1, 1.7, 2.6, 3.4, 7.0 and 11.9 mm at 1, 5, 10, 20, 50 and 100 N m, the mean 0.84,
+# 0.98, 1.21, 1.20, 1.85 and 2.10 mm; no swing scuffs up to 20 N m, 3 of 10 at 50 and at 100 N m.  So
+# at this tolerance the mean clearance grows with the amplitude, as in the text's figure 44.  The
+# derivative gain, a damping, sits at its bound (Kd = -100 N m s/rad, noise.max_gain_d) at every
+# amplitude, Kp 25-71 N m/rad; objective 1.059 without noise, 1.027-1.050 up to 10 N m, 3.66 at 100 N m.
 name: noisy_gait
 description: section 6.5, torque-driven gait over 10 half cycles under joint-moment noise, 0-100 N m
 task: noisy_gait
 options:
   model: {preset: gait2d_torques}
-  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
-  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
-  # has not been run at it yet.
-  solver: {tol: 1.0e-4}
   problem:
     nodes: 30
     cycle: half
