@@ -66,6 +66,8 @@ UNIT_SUFFIXES = (
     ("_j", "J", ""),
 )
 SIDE_NAMES = {"r": "right", "l": "left"}
+# The statistics over a walk's intervals (walk.walk_outcomes: <outcome>_<statistic>).
+INTERVAL_STATISTICS = {"mean": "mean", "sd": "SD", "min": "lowest", "max": "highest"}
 
 
 def outcome_unit(name: str) -> str:
@@ -79,7 +81,14 @@ def outcome_unit(name: str) -> str:
     for suffix, unit, _ in UNIT_SUFFIXES:
         if name.endswith(suffix):
             return unit
-    return ""
+    statistic = _interval_statistic(name)
+    return outcome_unit(statistic[0]) if statistic else ""
+
+
+def _interval_statistic(name: str) -> tuple[str, str] | None:
+    """(outcome, statistic) of a walk outcome '<outcome>_<statistic>' (INTERVAL_STATISTICS), else None."""
+    m = re.fullmatch(r"(.+)_(" + "|".join(INTERVAL_STATISTICS) + ")", name)
+    return (m[1], m[2]) if m else None
 
 
 def outcome_definition(name: str) -> str:
@@ -127,9 +136,24 @@ def outcome_definition(name: str) -> str:
         "ce_power_positive_w_per_kg": "mean positive part of the contractile-element power, per kg body mass",
         "ce_power_negative_w_per_kg": "mean negative part of the contractile-element power, per kg body mass",
         "peak_joint_velocity_rad_per_s": "largest joint angular velocity over the joints and the cycle",
+        "swing_clearance_m": "swing clearance: lowest heel or toe height over the middle half of a swing",
+        "scuff_fraction": "fraction of the swings whose clearance is below -1 mm (the foot scuffs the ground)",
+        "missing_contact_fraction": "fraction of the (interval, side) pairs without alternating ground contact",
+        "cycle_duration_s": "duration of an interval's gait cycle",
+        "gain_p": "position gain Kp of the shared feedback (eq 6.29; N m/rad torque-driven, excitation per "
+                  "optimal fibre length of muscle stretch muscle-driven)",
+        "gain_d": "derivative gain Kd of the shared feedback (eq 6.29; N m s/rad torque-driven, excitation s "
+                  "per optimal fibre length muscle-driven)",
+        "noise_rms_nm": "RMS of the joint-moment noise over the points and joints",
     }
     if name in fixed:
         return fixed[name]
+    m = re.fullmatch(r"swing_clearance_([rl])_m", name)
+    if m:
+        return f"{fixed['swing_clearance_m']}, {SIDE_NAMES[m[1]]} side"
+    statistic = _interval_statistic(name)
+    if statistic and outcome_definition(statistic[0]):
+        return f"{outcome_definition(statistic[0])}; {INTERVAL_STATISTICS[statistic[1]]} over the walk's intervals"
     if name.startswith("within_sd_"):
         return f"fraction of the cycle within 1 SD of Winter's mean: {name[len('within_sd_'):]}"
     if name.startswith("term_"):

@@ -283,6 +283,12 @@ def test_posthoc_difference_is_flagged_only_after_a_significant_anova():
     ("cocontraction_vas_ham_r_pct", "%", "eq 6.34"),
     ("prosthetic_ankle_work_returned_j_per_kg", "J/kg", "work returned by the prosthetic ankle"),
     ("asymmetry_rms_nm", "N m", "RMS"),
+    ("swing_clearance_m_min", "m", "heel or toe height over the middle half of a swing; lowest over"),
+    ("swing_clearance_l_m_sd", "m", "swing, left side; SD over the walk's intervals"),
+    ("cocontraction_vas_ham_r_pct_mean", "%", "(eq 6.34) over the first 40 % of the right cycle; mean over"),
+    ("cycle_duration_s_max", "s", "highest over"),
+    ("scuff_fraction", "fraction", "below -1 mm"),
+    ("gain_d", "", "derivative gain Kd"),
 ])
 def test_every_gait_outcome_family_has_a_unit_and_a_definition(name, unit, words):
     from gaitstudy.report.tables import outcome_definition, outcome_unit
