@@ -40,7 +40,8 @@
 # for 5 and standing's 0.9 % lower for one.  Their worst tracked signal is within 1 SD of Winter's mean
 # over 52-92 % of the cycle, so `accept: {min_within_sd: 0.4}` on ABLE refuses a chain that ends in a
 # non-gait (a 1.90 m, 90 kg subject once reached 0.35 at objective 9.93) without refusing these; its
-# retries solve again with corrections, then from Winter's data.
+# retries solve again with corrections, then from Winter's data (a TTA job, warm-started from its guess
+# job, reads no `start`: it lists the second retry as a repeat of the first, summary.json skipped_retries).
 #
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
