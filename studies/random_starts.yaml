@@ -76,6 +76,18 @@
 # within 1 % of the best: effort 13 of 22 (0.1594), Umberger 12 of 24 (1.753; all 24 within 2 %),
 # Bhargava 19 of 23 (1.791), Houdijk 14 of 23 (1.401), Lichtwark 22 of 25 (2.899).
 #
+# At the default tol 1e-8 (2026-12-17; the runs above were at tol 1e-4, the default until 2026-12-16).
+# The full study, 25 replicates (`gaitstudy run` --jobs 2 on this 2-core machine): 45 min 4 s wall, job
+# times 5388 s (S1 2339 s, S2 323, S3 472, S4 713, S5 705, S6 835; median iterations 727, 105, 180,
+# 228, 216, 272); 750 of 750 solved, none by the retry.  Chains completed through S6: 25 of 25 for every
+# objective.  Resolved S6 solutions (net CE power >= 0) within 1 % of the best: effort 14 of 22 (0.1541),
+# Umberger 1 of 24 (1.651, 5.5 % below the next optimum, 1.748, within 1 % of which lie 14), Bhargava
+# 22 of 24 (1.786), Houdijk 14 of 24 (1.396), Lichtwark 20 of 24 (2.900).  Against tol 1e-4 the best
+# optima are lower for effort (3.3 %), Umberger (5.8 %), Bhargava and Houdijk (0.3-0.4 %), and equal for
+# Lichtwark (2.900 against 2.899).  Rated by each original model (Table IX analogue, W/kg) the
+# best solution of each objective is the lowest under its own model: Umberger 1.558, Bhargava 1.745,
+# Houdijk 1.363, Lichtwark 2.840.
+#
 # `gaitstudy report` writes the Table VIII analogue (status x condition), the replicates table
 # (successes, best objective, how many within 1 % of it), the Table IX analogue (the best S6 solution of
 # each objective rated by every original model, W/kg) and the figure 36 analogues (joint angles with
@@ -86,10 +98,7 @@ description: chapter V, effort and four smooth metabolic models from 25 random s
 task: gait
 options:
   model: {preset: gait2d}
-  # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
-  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
-  # has not been run at it yet.
-  solver: {preset: default, tol: 1.0e-4}
+  solver: {preset: default}
   problem:
     nodes: 30
     scheme: backward_euler
