@@ -152,8 +152,9 @@ def outcome_definition(name: str) -> str:
     if m:
         return f"{fixed['swing_clearance_m']}, {SIDE_NAMES[m[1]]} side"
     statistic = _interval_statistic(name)
-    if statistic and outcome_definition(statistic[0]):
-        return f"{outcome_definition(statistic[0])}; {INTERVAL_STATISTICS[statistic[1]]} over the walk's intervals"
+    per_interval = outcome_definition(statistic[0]) if statistic else ""
+    if per_interval:
+        return f"{per_interval}; {INTERVAL_STATISTICS[statistic[1]]} over the walk's intervals"
     if name.startswith("within_sd_"):
         return f"fraction of the cycle within 1 SD of Winter's mean: {name[len('within_sd_'):]}"
     if name.startswith("term_"):

@@ -79,14 +79,14 @@ def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
         else:
             plan = [("start", options, seed, guess_path, False)]
         results = [(label, _attempt(spec, opts, s, g, r)) for label, opts, s, g, r in plan]
-        task = task_module(spec["task"])
-        solved = {} if spec["multistart"] > 0 else {"start": task.solve_options(options, guess is not None)}
+        task, from_guess = task_module(spec["task"]), guess is not None
+        solved = {} if spec["multistart"] > 0 else {"start": task.solve_options(options, from_guess)}
         skipped = []
         for k, change in enumerate(spec["retry"]):
             if any(r.success for _, r in results):
                 break
             label, retry_options = f"retry {k + 1}", merge(options, change)
-            solve_options = task.solve_options(retry_options, guess is not None)
+            solve_options = task.solve_options(retry_options, from_guess)
             same = next((earlier for earlier, o in solved.items() if o == solve_options), None)
             if same is not None:
                 skipped.append({"label": label, "same_as": same})
