@@ -8,9 +8,11 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
                            auto`` (10 points), then 60 points from it (ocp.continuation)
   from reference           the shipped reference solution (``start: {guess: reference}``)
   TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter, coarse mesh
-                           first' solution (the default path)
-  ... warm-start settings  the last two again with ocp.problem.WARM_START (IPOPT's mu_init 1e-6,
-                           bound_push = bound_frac = 1e-8 instead of 0.1, 0.01, 0.01)
+                           first' solution
+                           (these two with the warm-start settings of a start at a solution, as a study
+                           runs them: ocp.continuation.warm_settings, IPOPT's mu_init 1e-6 and
+                           bound_push = bound_frac = 1e-8)
+  ... IPOPT's defaults     the last two again with IPOPT's mu_init 0.1, bound_push = bound_frac = 0.01
 for ``hessian`` = exact (SolverSettings' default), limited-memory and auto (SolverSettings.for_start:
 exact from standing and Winter's data, limited-memory from the reference and from the able
 solution).  Each row: status, iterations, solve s, setup s (NLP build or load from disk, first use
@@ -31,9 +33,9 @@ from typing import Optional
 import numpy as np
 
 from ..model import Gait2D, ProsthesisParameters, default_parameters
-from ..ocp.continuation import coarse_nodes, mesh_stages, speed_continuation
+from ..ocp.continuation import coarse_nodes, mesh_stages, speed_continuation, warm_settings
 from ..ocp.nlp_store import built_nlp
-from ..ocp.problem import WARM_START, GaitProblem
+from ..ocp.problem import GaitProblem
 from ..ocp.solution import Solution
 from ..ocp.solve import solve_gait
 from ..ocp.standing import solve_standing
@@ -88,21 +90,21 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
     settings = replace(base.solver, hessian=strategy)
     p_chain = replace(base, solver=settings.for_start("standing", True))
     p_winter = replace(base, solver=settings.for_start("winter", True))
-    p_warm = replace(base, solver=settings.for_start("reference", True))
+    p_solution = replace(base, solver=settings.for_start("reference", True))
     coarse = coarse_nodes(able, p_chain, "standing", "auto")
     rows = (chain_rows("able chain from standing", able, p_chain, "standing", SPEEDS, None)[0]
             + chain_rows("able chain from standing, coarse mesh first", able, p_chain, "standing", SPEEDS, coarse)[0])
     rows += chain_rows("able from Winter", able, p_winter, "winter", (), None)[0]
     winter_rows, winter = chain_rows("able from Winter, coarse mesh first", able, p_winter, "winter", (), coarse)
     rows += winter_rows
-    warm = p_warm.solver.hessian
-    p_near = replace(p_warm, solver=replace(p_warm.solver, **WARM_START))
+    hessian = p_solution.solver.hessian
+    p_warm = warm_settings(p_solution)
     for case, model, problem, guess in (("able from reference", able, p_warm, "reference"),
                                         ("TTA1 warm from 'able from Winter, coarse mesh first'", tta, p_warm, winter),
-                                        ("able from reference, warm-start settings", able, p_near, "reference"),
-                                        ("TTA1 warm, warm-start settings", tta, p_near, winter)):
+                                        ("able from reference, IPOPT's defaults", able, p_solution, "reference"),
+                                        ("TTA1 warm, IPOPT's defaults", tta, p_solution, winter)):
         setup = _setup(model, problem)
-        rows.append(_row(case, warm, solve_gait(model, problem, guess=guess), setup))
+        rows.append(_row(case, hessian, solve_gait(model, problem, guess=guess), setup))
     return rows
 
 

@@ -1,7 +1,7 @@
 """Regenerate gaitstudy/data/reference_gait.npz (the 'reference' initial guess) from a solved gait job.
 
-  .venv/bin/gaitstudy run studies/able_bodied.yaml --out results
-  .venv/bin/python gaitstudy/data/make_reference.py results/able_bodied/jobs/*/trajectory.npz
+  .venv/bin/gaitstudy run gaitstudy/data/reference_gait.yaml --out results
+  .venv/bin/python gaitstudy/data/make_reference.py results/reference_gait/jobs/*/trajectory.npz
 """
 
 import argparse

@@ -5,6 +5,9 @@
   mesh:      the speed chain of a cold start on a coarse mesh (``coarse_nodes`` points per simulated
              interval), then the problem's mesh from its last solution
   epsilon:   the smoothing of a metabolic objective, 1e-2 then 1e-3 (chapter V)
+
+A solve that starts at a solution (the shipped reference, a guess job's trajectory) uses IPOPT's
+warm-start settings (:func:`warm_settings`); the later steps of a chain keep the problem's own.
 """
 
 from __future__ import annotations
@@ -80,7 +83,26 @@ def mesh_stages(problem: GaitProblem, coarse: Optional[int]) -> tuple[GaitProble
     return mesh, warm_settings(problem, mu_init=tol)
 
 
-def warm_settings(problem: GaitProblem, mu_init: float) -> GaitProblem:
+# Starts at a solution (:func:`starts_at_solution`) use WARM_START.  Measured at 60 points, tol 1e-8, one
+# solve at a time (2026-12-17): TTA1 from the able solution of three subjects (1.65/60, 1.80/75,
+# 1.90/90 m/kg, Winter's data coarse first) 234-340 -> 75-121 iterations, 7.6-9.9 -> 1.8-3.6 s,
+# objectives the same or up to 3.2e-3 lower (1.80/75: 0.732242 -> 0.729019); seven subjects
+# (1.55/50, 1.65/60, 1.80/75, 1.90/90, 1.95/100, 1.70/85, 1.90/65) from the shipped reference 1388 ->
+# 421 iterations, 41.3 -> 12.1 s, 0.7-5.2 s each (1.55/50 the slowest); the optima are local ones
+# either way: lower warm for four subjects (1.55/50 0.449467 -> 0.417499, 1.80/75 0.398023 ->
+# 0.395181, the reference's own), higher for two (1.90/90 0.500589 -> 0.506686).  The steps of a speed
+# continuation keep IPOPT's defaults: warm they reached the same optima on three subjects (21.1 ->
+# 17.7 s), but the studies that start cold were run whole with the defaults.
+SOLUTION_STARTS = ("reference",)
+
+
+def starts_at_solution(guess) -> bool:
+    """Whether a solve from ``guess`` starts at a solution: the shipped reference or a trajectory
+    (a Solution or Trajectory), not a guess kind that solves nothing (ocp.problem.COLD_STARTS)."""
+    return not isinstance(guess, str) or guess in SOLUTION_STARTS
+
+
+def warm_settings(problem: GaitProblem, mu_init: float = WARM_START["mu_init"]) -> GaitProblem:
     """``problem`` with WARM_START (its mu_init replaced by ``mu_init``) for the IPOPT fields it
     leaves at IPOPT's defaults (None)."""
     solver = problem.solver
@@ -94,12 +116,14 @@ def speed_continuation(model: Gait2D, problem: GaitProblem, speeds=DEFAULT_SPEED
     (``seed`` seeds a random guess).  With ``coarse`` (points per simulated interval) the chain is
     solved with that many points and one more solve follows on the problem's points, from the last
     coarse solution (:func:`mesh_stages`).  A ``hessian: auto`` is resolved once, for ``guess``,
-    and kept through the chain."""
+    and kept through the chain; the first solve starts warm from a solution (:func:`warm_settings`)."""
     problem = replace(problem, solver=problem.solver.for_start(guess, model.muscle_driven))
     mesh, fine = mesh_stages(problem, coarse)
-    chain: list[Solution] = []
-    for speed in (*speeds, problem.speed_m_per_s):
-        chain.append(solve_gait(model, mesh, guess=chain[-1] if chain else guess, seed=seed, speed=speed))
+    speeds = (*speeds, problem.speed_m_per_s)
+    first = warm_settings(mesh) if starts_at_solution(guess) else mesh
+    chain = [solve_gait(model, first, guess=guess, seed=seed, speed=speeds[0])]
+    for speed in speeds[1:]:
+        chain.append(solve_gait(model, mesh, guess=chain[-1], seed=seed, speed=speed))
     if fine is not None:
         chain.append(solve_gait(model, fine, guess=chain[-1], seed=seed))
     return chain

@@ -22,8 +22,9 @@ DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's 
 
 
 # IPOPT settings for a solve that starts at a nearby solution: a small initial barrier parameter and
-# almost no push into the interior of the bounds, so the first iterate stays at that solution
-# (``solver:`` options of a study; ``SolverSettings(**WARM_START)``).  mu_init 1e-6 suits a start
+# almost no push into the interior of the bounds, so the first iterate stays at that solution (the
+# default of a start at a solution, ocp.continuation.warm_settings; a study's ``solver:`` options
+# override it).  mu_init 1e-6 suits a start
 # solved to the default tol 1e-8: with 1e-4 the first barrier problem's optimum lies far from it
 # (TTA1 from the able gait: 0.789 at mu 1e-4 against 0.729 at the end).  Measured at 60 points from
 # Winter-started able solutions of three subjects (1.65/60, 1.80/75, 1.90/90 m/kg): TTA1 84-166 ->
@@ -94,10 +95,9 @@ class SolverSettings:
     print_level: int = 0
     # Warm starts (chapter V's epsilon steps, studies/random_starts.yaml): IPOPT's initial barrier
     # parameter and how far it moves the start into the interior of the bounds (bound_push, bound_frac);
-    # None: IPOPT's defaults (0.1, 0.01, 0.01), which push a start from a nearby solution away from it.
-    # WARM_START, measured at 60 points: five virtual subjects (1.55-1.95 m, 50-100 kg) from the shipped
-    # reference 87-203 -> 25-98 iterations, TTA1 from the able solution 158 -> 45, the same optima; but
-    # the speed-continuation steps 0.9 and 1.325 m/s 96 -> 127 and 134 -> 151: a study's choice.
+    # None: IPOPT's defaults (0.1, 0.01, 0.01), which push a start from a nearby solution away from it;
+    # a start at a solution fills WARM_START into the fields left None (ocp.continuation.warm_settings,
+    # with the measurements).
     mu_init: Optional[float] = None
     bound_push: Optional[float] = None
     bound_frac: Optional[float] = None

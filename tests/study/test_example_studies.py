@@ -1,4 +1,5 @@
-"""Every example study in studies/ validates and expands (nothing is solved)."""
+"""Every example study in studies/, and the study of the shipped reference, validates and expands (nothing
+is solved)."""
 
 from pathlib import Path
 
@@ -6,7 +7,8 @@ import pytest
 
 from gaitstudy.runner.plan import load_plan
 
-STUDIES = sorted((Path(__file__).resolve().parents[2] / "studies").glob("*.yaml"))
+ROOT = Path(__file__).resolve().parents[2]
+STUDIES = sorted((ROOT / "studies").glob("*.yaml")) + [ROOT / "gaitstudy" / "data" / "reference_gait.yaml"]
 EXPECTED_JOBS = {"able_bodied": 1, "smoke": 4, "reaching": 7, "pareto_tta": 7, "pendulum_swingup": 21,
                  "muscle_pendulum": 15}
 

@@ -206,11 +206,15 @@ class SolverOptions(_Part):
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
     print_level: Integer = Field(_SOLVER.print_level, ge=0, le=12, description="IPOPT output 0..12")
-    mu_init: Optional[Positive] = Field(_SOLVER.mu_init, description="IPOPT mu_init, > 0; null: IPOPT's default 0.1")
+    mu_init: Optional[Positive] = Field(_SOLVER.mu_init, description="IPOPT mu_init, > 0; null: IPOPT's default 0.1, "
+                                        "or 1e-6 where a gait task's solve starts at a solution (the reference "
+                                        "guess, a guess job)")
     bound_push: Optional[Number] = Field(_SOLVER.bound_push, gt=0, lt=1,
-                                         description="IPOPT bound_push, in (0, 1); null: IPOPT's default 0.01")
+                                         description="IPOPT bound_push, in (0, 1); null: IPOPT's default "
+                                                     "0.01, or 1e-8 from a solution (as mu_init)")
     bound_frac: Optional[Number] = Field(_SOLVER.bound_frac, gt=0, le=0.5,
-                                         description="IPOPT bound_frac, in (0, 0.5]; null: IPOPT's default 0.01")
+                                         description="IPOPT bound_frac, in (0, 0.5]; null: IPOPT's default "
+                                                     "0.01, or 1e-8 from a solution (as mu_init)")
     mu_strategy: Optional[Literal["monotone", "adaptive"]] = Field(
         _SOLVER.mu_strategy, description="IPOPT mu_strategy, monotone | adaptive; null: IPOPT's default monotone")
     compile: Flag = Field(_SOLVER.compile, description="compile the NLP's per-point derivative blocks to C (cached per machine)")
