@@ -156,6 +156,11 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
                 f"{tables.NEAR_BEST:.0%} of it. The tables and tests below use the best successful replicate of "
                 "each cell, so they run over subjects, never over replicates.", "")
         doc.table(tables.replicate_table(results), "replicates")
+        if tables.NET_CE_POWER in results.table.columns:
+            doc.add("The same over the resolved successes only: those whose net contractile-element power "
+                    f"({tables.NET_CE_POWER}) is not negative ('unresolved' counts the others; see the best "
+                    "solutions below).", "")
+            doc.table(tables.replicate_table(results, screened=True), "replicates_resolved")
         if gait:
             _best_solutions(doc, results)
 

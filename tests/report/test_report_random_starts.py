@@ -215,8 +215,8 @@ def test_no_best_solutions_without_replicates_or_for_other_tasks(reported, tmp_p
 
 def test_unresolved_solutions_are_never_the_best(tmp_path):
     """A success with a negative net contractile-element power (energy from an unresolved fast motion)
-    is left out of the Table IX analogue even with the lowest objective, and counted; the replicates
-    table still shows the plain best."""
+    is left out of the Table IX analogue and of the report's resolved replicates table even with the
+    lowest objective, and counted; the replicates table still shows the plain best."""
     def power(s, level, r):
         return {**rates(s, level, r), "ce_power_net_w_per_kg": -4.0 if (s, level, r) == (1, "E3", 1) else 0.8}
 
@@ -230,3 +230,9 @@ def test_unresolved_solutions_are_never_the_best(tmp_path):
     plain = tables.replicate_table(results).set_index(["subject", "condition"])
     assert plain.at[(1, "E3"), "best_job_id"] == study.ids[(1, "E3", 1)]
     assert "unresolved" not in plain.columns
+    report = write_report(study.path)
+    resolved = pd.read_csv(report.parent / "tables" / "replicates_resolved.csv").set_index(["subject", "condition"])
+    assert resolved.at[(1, "E3"), "best_job_id"] == study.ids[(1, "E3", 3)]
+    assert resolved.at[(1, "E3"), "unresolved"] == 1
+    assert resolved.drop(index=(1, "E3"))["unresolved"].eq(0).all()
+    assert "](tables/replicates_resolved.csv)" in report.read_text()
