@@ -43,6 +43,20 @@
 # retries solve again with corrections, then from Winter's data (a TTA job, warm-started from its guess
 # job, reads no `start`: it lists the second retry as a repeat of the first, summary.json skipped_retries).
 #
+# Run whole again on 2026-12-17 with the TTA conditions started at their guess job's solution with
+# IPOPT's warm-start settings (mu_init 1e-6, bound_push = bound_frac = 1e-8; ocp.continuation.
+# warm_settings, the default since; the run above had IPOPT's 0.1, 0.01, 0.01): `gaitstudy run
+# studies/alignment.yaml --jobs 1`, one core with the other busy, 200 of 200 solved in 9 min 54 s wall,
+# job times 593 s in all.  ABLE is unchanged (cold starts; the same optima, median 8.7 s, 740
+# iterations); the TTA conditions took a median 1.9 s (0.6-10.6 s, 66 iterations; before 5.7 s, 160)
+# and no retry (subject 12 POS1: 41 iterations, 0.944851).  Of the 180 TTA jobs, 94 ended more than
+# 1e-4 (relative) lower and 39 higher (at most 0.36 %).  TTA/REF is 1.5-3.8 % lower for 8 of the 20
+# subjects, and their prosthetic-side peak hip extension moved by 2-3.8 deg; the largest change is
+# subject 2 EXT2, 0.678 -> 0.577.  All ten ANOVAs stay significant.  19 of the 90 post-hoc comparisons
+# with TTA/REF changed significance (53 significant, before 44), in hip extension and flexion, hip
+# contact forces and Umberger's cost of transport.  Those differences are as large as the spread
+# between local optima, so a paper should confirm them with several starts per job (`multistart`).
+#
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
 # posture the prosthetic foot points downward, as a neutral ankle angle at a small plantarflexion
