@@ -30,8 +30,13 @@ options:
     weights: {effort: 10.0, regularisation: 1.0e-4}
   start: {guess: standing}
   # tol 1e-4: the IPOPT tolerance the figures above were measured at (the default until 2026-12-16).
-  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol); this study
-  # has not been run at it yet.
+  # The default is now 1e-8, which reaches lower optima (ocp.problem.SolverSettings.tol), but this
+  # study's first job does not finish at it.  Measured on ABLE at amplitude 0 (2026-12-17, one core,
+  # the other busy): the deterministic chain from standing took 945, 442 and 605 iterations (117 s).
+  # The 5-cycle series from it then took 1000 iterations in 2695 s without converging (objective
+  # 0.1708), with the warm-start settings noisy_gait_cycles gives its 20 cycles (mu_init 1e-4,
+  # bound_push = bound_frac = 1e-8).  With IPOPT's defaults it ran 228 iterations in 7 min without
+  # converging (2026-12-16).
   solver: {max_iter: 1000, tol: 1.0e-4}
   noise: {cycles: 5, distribution: uniform, feedback: shared, seed: 0, joints: [hip_r, knee_r, hip_l, knee_l],
           max_gain_p: 10.0, max_gain_d: 1.0}
