@@ -12,7 +12,8 @@ At amplitude 0 the gains are held at 0 (without noise they are undetermined, as 
 Solver options apply to every solve, except that the warm-start settings (``solver.mu_init``,
 ``bound_push``, ``bound_frac``) apply only to the series solve, which always starts at an optimum (the
 repeated deterministic interval or the guess job's walk); the deterministic start chain from
-``options.start`` runs with IPOPT's own barrier start, as the gait task's default does.
+``options.start`` runs as the gait task's does (IPOPT's own barrier start from a cold guess, the
+warm-start settings of ocp.continuation.warm_settings for its first solve from the reference).
 
 Trajectory file (.npz, docs/results-format.md "Noisy gait"): arrays X (n_x, C n), U (total controls,
 n_u, C n), U0 (n_u, n), durations (C, full-cycle durations T_c, s), gains ([Kp, Kd]), noise (n_w, C n,
