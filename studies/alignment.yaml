@@ -55,7 +55,9 @@
 # subject 2 EXT2, 0.678 -> 0.577.  All ten ANOVAs stay significant.  19 of the 90 post-hoc comparisons
 # with TTA/REF changed significance (53 significant, before 44), in hip extension and flexion, hip
 # contact forces and Umberger's cost of transport.  Those differences are as large as the spread
-# between local optima, so a paper should confirm them with several starts per job (`multistart`).
+# between local optima.  Taking for each job the lower optimum of the two runs (45 of the 180 TTA jobs
+# from the earlier one), the post-hoc decisions equal this run's in 88 of 90 and the earlier run's in
+# 73 (51 significant).  A paper should still confirm them with several starts per job (`multistart`).
 #
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
