@@ -91,8 +91,10 @@ def mesh_stages(problem: GaitProblem, coarse: Optional[int]) -> tuple[GaitProble
 # 421 iterations, 41.3 -> 12.1 s, 0.7-5.2 s each (1.55/50 the slowest); the optima are local ones
 # either way: lower warm for four subjects (1.55/50 0.449467 -> 0.417499, 1.80/75 0.398023 ->
 # 0.395181, the reference's own), higher for two (1.90/90 0.500589 -> 0.506686).  The steps of a speed
-# continuation keep IPOPT's defaults: warm they reached the same optima on three subjects (21.1 ->
-# 17.7 s), but the studies that start cold were run whole with the defaults.
+# continuation (each a change of speed) keep IPOPT's defaults: warm, the chain from standing of six
+# subjects (1.55-1.90 m, coarse mesh first, two at a time) took 5410 iterations and 72.8 s against 4695
+# and 55.6 s, and two chains ended worse (1.82/73 in a non-gait, 4.53 against 0.3806; 1.55/50 0.4361
+# against 0.4198).
 SOLUTION_STARTS = ("reference",)
 
 
