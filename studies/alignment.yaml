@@ -55,9 +55,15 @@
 # subject 2 EXT2, 0.678 -> 0.577.  All ten ANOVAs stay significant.  19 of the 90 post-hoc comparisons
 # with TTA/REF changed significance (53 significant, before 44), in hip extension and flexion, hip
 # contact forces and Umberger's cost of transport.  Those differences are as large as the spread
-# between local optima.  Taking for each job the lower optimum of the two runs (45 of the 180 TTA jobs
-# from the earlier one), the post-hoc decisions equal this run's in 88 of 90 and the earlier run's in
-# 73 (51 significant).  A paper should still confirm them with several starts per job (`multistart`).
+# between local optima.  A third start measured it: every TTA condition solved cold from Winter's data
+# (`start: {guess: winter, speeds: []}`, no guess jobs; 200 of 200 in 11 min 14 s on two cores, TTA job
+# times 1130 s, median 452 iterations).  Taking for each TTA job the lowest of the three optima, 126
+# come from this run, 44 from the cold one and 10 from the earlier run.  Against those best-of-three
+# optima the post-hoc decisions (50 significant) equal this run's in 87 of 90, the cold run's in 75
+# and the earlier run's in 72; all four agree in 69 of 90, and all ten ANOVAs stay significant in each.
+# So warm-starting from the guess job is the best single start here.  The 21 decisions that move
+# between starts should be confirmed with several starts per job (`multistart`) before a paper reports
+# them.
 #
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
