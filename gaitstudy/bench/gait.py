@@ -6,7 +6,8 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
   from Winter              Winter's data as the guess
   ... coarse mesh first    the last two with the speed chain on the coarse mesh of ``coarse_nodes:
                            auto`` (10 points), then 60 points from it (ocp.continuation)
-  from reference           the shipped reference solution (``start: {guess: reference}``)
+  from reference           the shipped reference solution (``start: {guess: reference}``); also for
+                           SMALL_SUBJECT, the slowest of seven subjects measured from it (1.55-1.95 m)
   TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter, coarse mesh
                            first' solution
                            (these two with the warm-start settings of a start at a solution, as a study
@@ -42,6 +43,7 @@ from ..ocp.standing import solve_standing
 from ..outcomes import worst_within_sd
 
 SPEEDS = (0.5, 0.9)
+SMALL_SUBJECT = (1.55, 50.0)  # height (m), mass (kg)
 EVALUATIONS = {"f": "nlp_f", "grad": "nlp_grad_f", "g": "nlp_g", "jac": "nlp_jac_g", "hess": "nlp_hess_l"}
 
 
@@ -85,7 +87,7 @@ def chain_rows(case: str, model: Gait2D, problem: GaitProblem, guess: str, speed
     return rows, chain[-1]
 
 
-def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -> list[dict]:
+def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, small: Gait2D, base: GaitProblem) -> list[dict]:
     """The cases of the module docstring for one Hessian strategy."""
     settings = replace(base.solver, hessian=strategy)
     p_chain = replace(base, solver=settings.for_start("standing", True))
@@ -99,7 +101,9 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
     rows += winter_rows
     hessian = p_solution.solver.hessian
     p_warm = warm_settings(p_solution)
+    small_case = "{:g} m / {:g} kg from reference".format(*SMALL_SUBJECT)
     for case, model, problem, guess in (("able from reference", able, p_warm, "reference"),
+                                        (small_case, small, p_warm, "reference"),
                                         ("TTA1 warm from 'able from Winter, coarse mesh first'", tta, p_warm, winter),
                                         ("able from reference, IPOPT's defaults", able, p_solution, "reference"),
                                         ("TTA1 warm, IPOPT's defaults", tta, p_solution, winter)):
@@ -111,11 +115,12 @@ def strategy_rows(strategy: str, able: Gait2D, tta: Gait2D, base: GaitProblem) -
 def run(strategies=("exact", "limited-memory", "auto")) -> list[dict]:
     able = Gait2D(default_parameters())
     tta = Gait2D(default_parameters(prosthesis=ProsthesisParameters(side="right")))
+    small = Gait2D(default_parameters(*SMALL_SUBJECT))
     start = time.perf_counter()
     standing = solve_standing(able)
     rows = [{"case": "standing", "status": standing.status, "iterations": standing.iterations,
              "solve s": time.perf_counter() - start}]
     base = GaitProblem(nodes=60)
     for strategy in strategies:
-        rows += strategy_rows(strategy, able, tta, base)
+        rows += strategy_rows(strategy, able, tta, small, base)
     return rows
