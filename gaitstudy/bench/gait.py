@@ -10,7 +10,7 @@ Cases (60 points, full cycle, 1.325 m/s, tracking + 10 effort; one process, BLAS
                            SMALL_SUBJECT, the slowest of seven subjects measured from it (1.55-1.95 m)
   TTA1 warm                right transtibial prosthesis warm-started from the 'from Winter, coarse mesh
                            first' solution
-                           (these two with the warm-start settings of a start at a solution, as a study
+                           (these rows with the warm-start settings of a start at a solution, as a study
                            runs them: ocp.continuation.warm_settings, IPOPT's mu_init 1e-6 and
                            bound_push = bound_frac = 1e-8)
   ... IPOPT's defaults     the last two again with IPOPT's mu_init 0.1, bound_push = bound_frac = 0.01

@@ -15,11 +15,10 @@ from typing import Optional, Union
 
 from .. import outcomes
 from ..model import Gait2D, ModelParameters, ParameterError
-from ..ocp.continuation import coarse_nodes, speed_continuation, warm_settings
+from ..ocp.continuation import coarse_nodes, speed_continuation
 from ..ocp.guess import RANDOM_GUESSES
 from ..ocp.problem import GaitProblem, SolverSettings
 from ..ocp.solution import Solution
-from ..ocp.solve import solve_gait
 from .base import JobResult, TaskError
 from .options import parse
 from .options.gait import AcceptOptions, GaitOptions
@@ -68,14 +67,13 @@ def start_chain(model: Gait2D, problem: GaitProblem, guess: str, speeds: tuple, 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
           random_start: bool = False) -> JobResult:
-    """Solve from the guess job's trajectory if given (IPOPT's warm-start settings for the fields the
-    options leave unset, ocp.continuation.warm_settings), else from options.start (through the speed
-    continuation); ``random_start`` replaces a start guess that is not random by 'random' (uniform),
-    seeded by ``seed``."""
+    """Solve from the guess job's trajectory if given (one solve, warm as every start at a solution:
+    ocp.continuation.speed_continuation), else from options.start (through the speed continuation);
+    ``random_start`` replaces a start guess that is not random by 'random' (uniform), seeded by ``seed``."""
     job = prepare(options, subject)
     model = Gait2D(job.params)
     if guess is not None:
-        chain = [solve_gait(model, warm_settings(job.problem), guess=Solution.load(guess), seed=seed)]
+        chain = speed_continuation(model, job.problem, (), guess=Solution.load(guess), seed=seed)
         start = "trajectory of the guess job"
     else:
         chain, start = start_chain(model, job.problem, job.guess, job.speeds, seed, random_start, job.coarse_nodes)
