@@ -17,6 +17,7 @@ METABOLIC_MODELS = ("umberger", "bhargava", "houdijk", "lichtwark", "minetti", "
 METABOLIC_PER = ("distance", "time")
 EFFORT_OF = ("excitations", "activations")  # effort of eq 3.2 (controls u) or eq 5.26 (activations a)
 HESSIANS = ("exact", "limited-memory", "auto")
+MUMPS_SCALINGS = (0, 1, 7, 8, 77)  # the values of MUMPS's ICNTL(8) for a symmetric matrix (SolverSettings)
 COLD_STARTS = ("standing", "random", "random_gait", "winter")  # guesses that solve nothing (SolverSettings.for_start)
 DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's speed (ocp.continuation)
 
@@ -83,6 +84,21 @@ class SolverSettings:
     # two small subjects from the reference) took 26.2-28.1 s against 32.1-32.2 s, iteration for
     # iteration the same.  At 20 TTA1 warm took 84 iterations instead of 81.
     mumps_mem_percent: int = 100
+    # MUMPS's scaling of the KKT matrix (IPOPT mumps_scaling, MUMPS ICNTL(8): 0 none, 1 diagonal, 7 and
+    # 8 iterative row and column scaling, 8 the more rigorous, 77 automatic, IPOPT's default, which
+    # picks 7 here).  8 changes the pivots, so the iterates, at the same cost per iteration.  Measured
+    # at 60 points, tol 1e-8 (2026-12-17; iterations 77 -> 8): from Winter's data, coarse mesh first,
+    # the reference subject 318 -> 301, 4.6 -> 3.4-3.5 s, seven subjects (1.55-1.95 m, 50-100 kg)
+    # 3823 -> 3379, the same optima; TTA1 from their able solutions 81 -> 69, 2.3-2.5 -> 1.95-2.0 s,
+    # seven 640 -> 617; from the shipped reference 421 -> 400 (1.55/50 172 -> 151, 0.417499 ->
+    # 0.417467); the chain from standing 4918 -> 5050, two of seven chains ending lower (1.80/75
+    # 0.396072 -> 0.395181, 1.90/90 0.506686 -> 0.500590).  Chapter V's random-start chains (30 points,
+    # half cycle, effort, Umberger, Houdijk, three seeds each): the random-guess step 721-1053 ->
+    # 475-760 iterations for 8 of 9, every chain solved, optima the same within 1.3e-4 except Houdijk
+    # seed 13, 1.39687 -> 1.39631.  Higher in two of the other checks: TTA1 from standing 0.729019 ->
+    # 0.730421, TTA1 with asymmetry (0.001) warm 0.812977 -> 0.812998.  0 (none) solved the chain in
+    # 27 % more iterations and ended one subject's Winter start higher.
+    mumps_scaling: int = 8
     # A constant constraint regularisation: IPOPT otherwise spends most factorisations on inertia
     # corrections (standing -> 0.5 m/s: 1247 -> 488 iterations, 53 -> 21 s).
     perturb_always_cd: bool = True
@@ -130,6 +146,7 @@ class SolverSettings:
             "ipopt.mumps_pivot_order": self.mumps_pivot_order,
             "ipopt.mumps_permuting_scaling": self.mumps_permuting_scaling,
             "ipopt.mumps_mem_percent": self.mumps_mem_percent,
+            "ipopt.mumps_scaling": self.mumps_scaling,
             "ipopt.perturb_always_cd": "yes" if self.perturb_always_cd else "no",
             "ipopt.max_soc": self.max_soc,
             "ipopt.print_level": self.print_level,

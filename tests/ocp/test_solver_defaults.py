@@ -1,7 +1,7 @@
 """The measured IPOPT defaults that differ from IPOPT's own: MUMPS's permuting scaling off (the faster
-factorisation), no second-order corrections (full Newton steps near a solution) and MUMPS's working
+factorisation), its more rigorous iterative scaling (fewer iterations), no second-order corrections (full Newton steps near a solution) and MUMPS's working
 space at 100 % beyond its estimate.  Each is passed to IPOPT, part of the NLP structure and checked in
-the study options; the first two, which change the iterates, are set in both solver presets (so job
+the study options; the first three, which change the iterates, are set in both solver presets (so job
 ids change with them), the working space, which leaves them bit for bit the same, is not."""
 
 from importlib import resources
@@ -17,7 +17,7 @@ from gaitstudy.tasks.base import TaskError
 from gaitstudy.tasks.gait import prepare
 
 # option, our default, IPOPT's default, a value the study options refuse
-ITERATE_CHANGING = [("mumps_permuting_scaling", 0, 7, 8), ("max_soc", 0, 4, -1)]
+ITERATE_CHANGING = [("mumps_permuting_scaling", 0, 7, 8), ("mumps_scaling", 8, 77, 5), ("max_soc", 0, 4, -1)]
 OPTIONS = ITERATE_CHANGING + [("mumps_mem_percent", 100, 1000, -1)]
 
 
@@ -52,3 +52,14 @@ def test_mumps_working_space_leaves_the_iterates_unchanged():
             for percent in (100, 1000)]
     assert runs[0].success and runs[0].iterations == runs[1].iterations
     assert (runs[0].X == runs[1].X).all() and (runs[0].U == runs[1].U).all() and runs[0].T == runs[1].T
+
+
+def test_mumps_scaling_reaches_mumps():
+    """MUMPS's scaling changes the pivots, so the path, not the optimum (16 points: 274 against 325
+    iterations with IPOPT's automatic choice)."""
+    model = Gait2D(default_parameters())
+    runs = [solve_gait(model, GaitProblem(nodes=16, solver=SolverSettings(mumps_scaling=scaling)), guess="winter")
+            for scaling in (8, 77)]
+    assert runs[0].success and runs[1].success
+    assert runs[0].iterations != runs[1].iterations
+    assert abs(runs[0].objective - runs[1].objective) < 1e-8 * runs[1].objective

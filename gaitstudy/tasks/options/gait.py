@@ -17,8 +17,8 @@ from ...model import layout
 from ...model.parameters import (ACTUATIONS, ContactParameters, ModelParameters, MuscleConstants,
                                  MuscleFactors, PassiveJointParameters, ProsthesisParameters)
 from ...model.scaling import scale_body
-from ...ocp.problem import (CYCLES, DEFAULT_SPEEDS, EFFORT_OF, HESSIANS, METABOLIC_MODELS, METABOLIC_PER, SCHEMES,
-                            TERMS, GaitProblem, SolverSettings)
+from ...ocp.problem import (CYCLES, DEFAULT_SPEEDS, EFFORT_OF, HESSIANS, METABOLIC_MODELS, METABOLIC_PER,
+                            MUMPS_SCALINGS, SCHEMES, TERMS, GaitProblem, SolverSettings)
 from . import Flag, Integer, Iterations, NonNegative, Number, Positive, RuleError, Section, register
 
 #: Upper limit of ``problem.nodes`` (the NLP grows linearly: about 66 variables per node).
@@ -202,6 +202,8 @@ class SolverOptions(_Part):
                                              description="MUMPS permuting scaling 0..7 (0: off, 7: automatic)")
     mumps_mem_percent: Integer = Field(_SOLVER.mumps_mem_percent, ge=0, le=10000,
                                        description="MUMPS working space beyond its estimate, % (IPOPT's default 1000)")
+    mumps_scaling: Integer = Field(_SOLVER.mumps_scaling, description="MUMPS scaling of the KKT matrix, one of "
+                                   + ", ".join(map(str, MUMPS_SCALINGS)) + " (0: none, 1: diagonal, 7 and 8: iterative, 77: automatic)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
@@ -218,6 +220,13 @@ class SolverOptions(_Part):
     mu_strategy: Optional[Literal["monotone", "adaptive"]] = Field(
         _SOLVER.mu_strategy, description="IPOPT mu_strategy, monotone | adaptive; null: IPOPT's default monotone")
     compile: Flag = Field(_SOLVER.compile, description="compile the NLP's per-point derivative blocks to C (cached per machine)")
+
+    @field_validator("mumps_scaling")
+    @classmethod
+    def _scaling(cls, value: int) -> int:
+        if value not in MUMPS_SCALINGS:
+            raise ValueError(f"must be one of {', '.join(map(str, MUMPS_SCALINGS))}, got {value}")
+        return value
 
 
 class StartOptions(Section):
