@@ -65,6 +65,15 @@
 # between starts should be confirmed with several starts per job (`multistart`) before a paper reports
 # them.
 #
+# Run whole again on 2026-12-17 with MUMPS's scaling 8 (SolverSettings.mumps_scaling, the default since;
+# it changes the pivots, so the path of every solve): `gaitstudy run studies/alignment.yaml --jobs 1`,
+# one core with the other busy (so the seconds are inflated), 200 of 200 solved in 11 min 30 s wall,
+# job times 689 s; the same iterations (ABLE median 752, the TTA conditions 68).  ABLE ended lower for
+# 7 subjects (by up to 2.3 %) and higher for 2 (up to 1.4 %); of the 180 TTA jobs 27 ended lower and 18
+# higher (up to 3.7 %).  All ten ANOVAs stay significant; 54 post-hoc comparisons are significant, and
+# 86 of 90 decisions equal those of the best-of-three optima above (the run before: 87), 87 of 90 those
+# of the run before.
+#
 # Sign convention (tests/model/test_alignment_sign.py): alignment_flexion_deg > 0 rotates the prosthetic
 # shank and foot in the knee-flexion direction (clockwise with the model facing +x), so at a fixed
 # posture the prosthetic foot points downward, as a neutral ankle angle at a small plantarflexion

@@ -12,6 +12,10 @@
 # settings for the TTA steps: 5.5 min, the same percentages to within 0.1 points; at tol 1e-4 to within
 # 0.4 points, objectives 0.4-0.8 % higher).  Chapter III: asymmetry -70 % for +11 % in J1 (TTA2) and
 # +33 % for TTA3 (its weights are in other units).
+# Run whole again with MUMPS's scaling 8 (2026-12-17, the default since; SolverSettings.mumps_scaling),
+# one core with the other busy: 1 min 52 s wall; ABLE 1462 iterations, 90 s (before 188 s), the six
+# TTA steps 321 iterations, 20.6 s; the same front to within 0.1 points (J1 +0.7, 2.2, 5.9, 11.6 and
+# 19.0 %, asymmetry -45.6, -68.1, -86.1, -94.8 and -98.6 %; TTA1 0.732241).
 name: pareto_tta
 description: chapter III Pareto front of effort/tracking against joint-moment asymmetry (TTA)
 task: gait

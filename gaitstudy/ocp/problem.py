@@ -92,7 +92,7 @@ class SolverSettings:
     # 3823 -> 3379, the same optima; TTA1 from their able solutions 81 -> 69, 2.3-2.5 -> 1.95-2.0 s,
     # seven 640 -> 617; from the shipped reference 421 -> 400 (1.55/50 172 -> 151, 0.417499 ->
     # 0.417467); the chain from standing 4918 -> 5050, two of seven chains ending lower (1.80/75
-    # 0.396072 -> 0.395181, 1.90/90 0.506686 -> 0.500590).  Chapter V's random-start chains (30 points,
+    # 0.396072 -> 0.395181 in 677 -> 568 iterations, 9.5 -> 6.9 s; 1.90/90 0.506686 -> 0.500590).  Chapter V's random-start chains (30 points,
     # half cycle, effort, Umberger, Houdijk, three seeds each): the random-guess step 721-1053 ->
     # 475-760 iterations for 8 of 9, every chain solved, optima the same within 1.3e-4 except Houdijk
     # seed 13, 1.39687 -> 1.39631.  Higher in two of the other checks: TTA1 from standing 0.729019 ->
