@@ -85,19 +85,20 @@ class SolverSettings:
     # iteration the same.  At 20 TTA1 warm took 84 iterations instead of 81.
     mumps_mem_percent: int = 100
     # MUMPS's scaling of the KKT matrix (IPOPT mumps_scaling, MUMPS ICNTL(8): 0 none, 1 diagonal, 7 and
-    # 8 iterative row and column scaling, 8 the more rigorous, 77 automatic, IPOPT's default, which
-    # picks 7 here).  8 changes the pivots, so the iterates, at the same cost per iteration.  Measured
-    # at 60 points, tol 1e-8 (2026-12-17; iterations 77 -> 8): from Winter's data, coarse mesh first,
-    # the reference subject 318 -> 301, 4.6 -> 3.4-3.5 s, seven subjects (1.55-1.95 m, 50-100 kg)
-    # 3823 -> 3379, the same optima; TTA1 from their able solutions 81 -> 69, 2.3-2.5 -> 1.95-2.0 s,
+    # 8 iterative row and column scaling, 8 the more rigorous, 77 automatic, IPOPT's default, the same
+    # iterates as 7 here).  8 changes the pivots, so the iterates, at the same cost per iteration.
+    # Measured at 60 points, tol 1e-8 (2026-12-17; iterations 77 -> 8): from Winter's data, coarse mesh
+    # first, the reference subject 318 -> 301, 4.6 -> 3.4-3.5 s, seven subjects (1.55-1.95 m, 50-100
+    # kg) 3823 -> 3379, the same optima; TTA1 from their able solutions 81 -> 69, 2.3-2.5 -> 1.9-2.0 s,
     # seven 640 -> 617; from the shipped reference 421 -> 400 (1.55/50 172 -> 151, 0.417499 ->
     # 0.417467); the chain from standing 4918 -> 5050, two of seven chains ending lower (1.80/75
-    # 0.396072 -> 0.395181 in 677 -> 568 iterations, 9.5 -> 6.9 s; 1.90/90 0.506686 -> 0.500590).  Chapter V's random-start chains (30 points,
-    # half cycle, effort, Umberger, Houdijk, three seeds each): the random-guess step 721-1053 ->
-    # 475-760 iterations for 8 of 9, every chain solved, optima the same within 1.3e-4 except Houdijk
-    # seed 13, 1.39687 -> 1.39631.  Higher in two of the other checks: TTA1 from standing 0.729019 ->
-    # 0.730421, TTA1 with asymmetry (0.001) warm 0.812977 -> 0.812998.  0 (none) solved the chain in
-    # 27 % more iterations and ended one subject's Winter start higher.
+    # 0.396072 -> 0.395181 in 677 -> 568 iterations, 9.5 -> 6.9 s; 1.90/90 0.506686 -> 0.500590).
+    # Chapter V's random-start chains (30 points, half cycle, effort, Umberger, Houdijk, three seeds
+    # each): the random-guess step 721-1053 -> 475-760 iterations for 8 of 9, every chain solved, optima
+    # the same within 1.3e-4 except Houdijk seed 13, 1.39687 -> 1.39631.  Higher in two of the other
+    # checks: TTA1 from standing 0.729019 -> 0.730421, TTA1 with asymmetry (0.001) warm 0.812977 ->
+    # 0.812998.  0 (none) solved the chain in 27 % more iterations and ended one subject's Winter start
+    # higher.
     mumps_scaling: int = 8
     # A constant constraint regularisation: IPOPT otherwise spends most factorisations on inertia
     # corrections (standing -> 0.5 m/s: 1247 -> 488 iterations, 53 -> 21 s).

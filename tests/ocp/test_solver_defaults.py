@@ -1,8 +1,9 @@
 """The measured IPOPT defaults that differ from IPOPT's own: MUMPS's permuting scaling off (the faster
-factorisation), its more rigorous iterative scaling (fewer iterations), no second-order corrections (full Newton steps near a solution) and MUMPS's working
-space at 100 % beyond its estimate.  Each is passed to IPOPT, part of the NLP structure and checked in
-the study options; the first three, which change the iterates, are set in both solver presets (so job
-ids change with them), the working space, which leaves them bit for bit the same, is not."""
+factorisation), its more rigorous iterative scaling (fewer iterations), no second-order corrections
+(full Newton steps near a solution) and MUMPS's working space at 100 % beyond its estimate.  Each is
+passed to IPOPT, part of the NLP structure and checked in the study options; the first three, which
+change the iterates, are set in both solver presets (so job ids change with them), the working space,
+which leaves them bit for bit the same, is not."""
 
 from importlib import resources
 

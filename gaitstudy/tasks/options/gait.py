@@ -202,8 +202,10 @@ class SolverOptions(_Part):
                                              description="MUMPS permuting scaling 0..7 (0: off, 7: automatic)")
     mumps_mem_percent: Integer = Field(_SOLVER.mumps_mem_percent, ge=0, le=10000,
                                        description="MUMPS working space beyond its estimate, % (IPOPT's default 1000)")
-    mumps_scaling: Integer = Field(_SOLVER.mumps_scaling, description="MUMPS scaling of the KKT matrix, one of "
-                                   + ", ".join(map(str, MUMPS_SCALINGS)) + " (0: none, 1: diagonal, 7 and 8: iterative, 77: automatic)")
+    mumps_scaling: Integer = Field(_SOLVER.mumps_scaling,
+                                   description="MUMPS scaling of the KKT matrix, one of "
+                                               + ", ".join(map(str, MUMPS_SCALINGS))
+                                               + " (0: none, 1: diagonal, 7 and 8: iterative, 77: automatic)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
