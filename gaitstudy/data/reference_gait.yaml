@@ -5,13 +5,15 @@
 # 10-point coarse mesh first, then on the 60 points (start.coarse_nodes: auto).  Of the default paths this
 # start reaches the lowest optimum (``gaitstudy bench gait``): 2026-12-17, one core, 318 iterations,
 # 5.5-6.4 s for the job, objective 0.395181, against 0.396072 for the chain from standing of
-# studies/able_bodied.yaml.
+# studies/able_bodied.yaml.  MUMPS's scaling stays at IPOPT's automatic 77, the default when the file
+# was made: so the job writes this file bit for bit (with the default 8 since, the same optimum in 301
+# iterations, states within 1e-5).
 name: reference_gait
 description: the shipped reference solution (reference subject, able-bodied, 1.325 m/s, from Winter's data)
 task: gait
 options:
   model: {preset: gait2d}
-  solver: {preset: default}
+  solver: {preset: default, mumps_scaling: 77}
   problem:
     nodes: 60
     scheme: backward_euler

@@ -33,6 +33,7 @@ _CONTACT, _PASSIVE, _MUSCLE = ContactParameters(), PassiveJointParameters(), Mus
 _PROSTHESIS, _SOLVER, _PROBLEM = ProsthesisParameters(), SolverSettings(), GaitProblem()
 
 Range = tuple[Number, Number]
+_SCALINGS = ", ".join(map(str, MUMPS_SCALINGS))  # solver.mumps_scaling's values, as text
 Term = Literal[TERMS]
 
 
@@ -203,9 +204,8 @@ class SolverOptions(_Part):
     mumps_mem_percent: Integer = Field(_SOLVER.mumps_mem_percent, ge=0, le=10000,
                                        description="MUMPS working space beyond its estimate, % (IPOPT's default 1000)")
     mumps_scaling: Integer = Field(_SOLVER.mumps_scaling,
-                                   description="MUMPS scaling of the KKT matrix, one of "
-                                               + ", ".join(map(str, MUMPS_SCALINGS))
-                                               + " (0: none, 1: diagonal, 7 and 8: iterative, 77: automatic)")
+                                   description=f"MUMPS scaling of the KKT matrix, one of {_SCALINGS} "
+                                               "(0: none, 1: diagonal, 7 and 8: iterative, 77: automatic)")
     perturb_always_cd: Flag = Field(_SOLVER.perturb_always_cd, description="constant constraint regularisation")
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
@@ -227,7 +227,7 @@ class SolverOptions(_Part):
     @classmethod
     def _scaling(cls, value: int) -> int:
         if value not in MUMPS_SCALINGS:
-            raise ValueError(f"must be one of {', '.join(map(str, MUMPS_SCALINGS))}, got {value}")
+            raise ValueError(f"must be one of {_SCALINGS}, got {value}")
         return value
 
 
