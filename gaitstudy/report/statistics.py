@@ -213,14 +213,19 @@ def _sphericity(y: np.ndarray) -> dict[str, Any]:
     nan = float("nan")
     if k == 2:
         return {"mauchly_w": 1.0, "mauchly_chi2": nan, "mauchly_df": 0, "mauchly_p": nan,
-                "eps_gg": 1.0, "eps_hf": 1.0}
+                "eps_gg": 1.0, "eps_hf": 1.0, "note": ""}
     c = _contrasts(k)
     lam = np.clip(np.linalg.eigvalsh(c.T @ np.cov(y, rowvar=False, ddof=1) @ c), 0.0, None)
+    if _tiny(float(np.sqrt(lam.max())), y):
+        return {"mauchly_w": nan, "mauchly_chi2": nan, "mauchly_df": p * (p + 1) // 2 - 1,
+                "mauchly_p": nan, "eps_gg": nan, "eps_hf": nan,
+                "note": (f"no within-subject variation between conditions (SD of every contrast <= "
+                         f"{DEGENERATE_RTOL:g} x max |value|): sphericity undefined")}
     eps_gg = float(lam.sum() ** 2 / (p * (lam**2).sum()))
     denominator = p * (n - 1 - p * eps_gg)
     eps_hf = min(1.0, (n * p * eps_gg - 2.0) / denominator) if denominator > 0 else 1.0
     out = {"mauchly_w": nan, "mauchly_chi2": nan, "mauchly_df": p * (p + 1) // 2 - 1,
-           "mauchly_p": nan, "eps_gg": eps_gg, "eps_hf": float(eps_hf)}
+           "mauchly_p": nan, "eps_gg": eps_gg, "eps_hf": float(eps_hf), "note": ""}
     if n - 1 >= p:
         w = float(np.prod(lam / lam.mean()))
         dof = n - 1
@@ -401,9 +406,11 @@ def sphericity(
                  the denominator is not positive)
 
     Two conditions: W = 1, eps = 1, no test (NaN).  Fewer subjects than conditions (n - 1 < p):
-    W and its p are NaN (C'SC is singular); the epsilons are still given.
+    W and its p are NaN (C'SC is singular); the epsilons are still given.  No variation between
+    conditions within subjects (sqrt(max lambda) <= DEGENERATE_RTOL max|y|, e.g. constant data):
+    every statistic NaN and the reason in ``note`` ('' otherwise).
 
-    Returns a dict with keys ``mauchly_w, mauchly_chi2, mauchly_df, mauchly_p, eps_gg, eps_hf``.
+    Returns a dict with keys ``mauchly_w, mauchly_chi2, mauchly_df, mauchly_p, eps_gg, eps_hf, note``.
     """
     return _sphericity(_wide_complete(df, outcome, subject, condition).to_numpy())
 

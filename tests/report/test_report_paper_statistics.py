@@ -166,6 +166,16 @@ def test_sphericity_edge_cases():
     assert few["eps_gg"] == pytest.approx(_box_epsilons(y)[0], rel=1e-10) and 1 / 4 <= few["eps_gg"] <= 1
 
 
+def test_sphericity_of_constant_data_is_undefined_with_its_reason():
+    """Constant data: C'SC = 0, so W, both epsilons and Mauchly's p are 0/0, not 1.0 (min(1, nan))."""
+    for y in (np.full((6, 4), 2.5), np.tile([1.0, 1.0, 1.0], (5, 1)) + np.arange(5.0)[:, None]):
+        res = st.sphericity(_long(y), "y")
+        assert all(np.isnan(res[k]) for k in ("mauchly_w", "mauchly_p", "eps_gg", "eps_hf")), res
+        assert "sphericity undefined" in res["note"]
+    varied = st.sphericity(_long(np.random.default_rng(5).normal(size=(6, 4))), "y")
+    assert varied["note"] == "" and 1 / 3 <= varied["eps_gg"] <= 1 and 0 < varied["mauchly_p"] <= 1
+
+
 @pytest.mark.parametrize("mean, sd, text", [
     (0.75, 0.0712, "0.750 ± 0.071"),      # the issue's example
     (0.75, 0.071, "0.750 ± 0.071"),
