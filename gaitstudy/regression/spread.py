@@ -3,9 +3,11 @@
   python -m gaitstudy.regression.spread --tolerances baselines/tolerances.yaml ROOT ROOT ...
 
 Each ROOT is an output root holding study folders (``gaitstudy run STUDY --out ROOT``), e.g. one per
-thread count, scheduler or initial guess.  Jobs are matched by study name and (condition, subject)
-(so a run from another initial guess, whose spec hashes differ, still compares); every value is
-compared with the first ROOT.  Printed per family: the number of values, the largest absolute and
+thread count, scheduler or initial guess; the first may instead be a folder of baseline files
+(``baselines/``, ``<study>.json``), so runs here are compared with the machine the baselines were
+recorded on.  Jobs are matched by study name and (condition, subject) (so a run from another
+initial guess, whose spec hashes differ, still compares); every value is compared with the first
+ROOT.  Printed per family: the number of values, the largest absolute and
 relative difference, the largest difference as a fraction of the family's tolerance, and the
 value where that fraction is largest.  Comparing a run with a deliberately changed model the same
 way gives the effect that the tolerances must stay well below.
@@ -17,7 +19,7 @@ import argparse
 import math
 from pathlib import Path
 
-from .baseline import as_float, current_from_results, load_results
+from .baseline import as_float, current_from_results, load_results, read_baseline
 from .compare import job_label
 from .tolerances import Tolerances, load_tolerances
 
@@ -27,13 +29,16 @@ def spread(roots: list[Path], tolerances: Tolerances, by_study: bool = False) ->
     (keys 'study/family' with ``by_study``)."""
     first = Path(roots[0])
     out: dict = {}
-    for folder in sorted(p for p in first.iterdir() if (p / "study.json").exists()):
-        runs = [current_from_results(load_results(Path(r) / folder.name)) for r in roots]
+    for folder in sorted(p for p in first.iterdir() if (p / "study.json").exists() or p.suffix == ".json"):
+        study = folder.stem if folder.suffix == ".json" else folder.name
+        runs = [read_baseline(folder) if folder.suffix == ".json" else
+                current_from_results(load_results(folder))]
+        runs += [current_from_results(load_results(Path(r) / study)) for r in roots[1:]]
         keyed = [{(j["condition"], j["subject"]): j for j in run["jobs"].values()} for run in runs]
         for key, base in keyed[0].items():
             for other in keyed[1:]:
-                _add_job(out, f"{folder.name}:{job_label(base)}", base, other.get(key), tolerances,
-                         f"{folder.name}/" if by_study else "")
+                _add_job(out, f"{study}:{job_label(base)}", base, other.get(key), tolerances,
+                         f"{study}/" if by_study else "")
     return out
 
 

@@ -6,10 +6,15 @@
       patterns: ["*_deg", "*_rad"]   # fnmatch patterns on the value name
       rel: 1.0e-3                # relative to |baseline|
       abs: 1.0e-3                # in the value's own unit
+      spread: {rel: 4.3e-4, abs: 3.0e-3}   # optional: the largest difference measured between
+                                           # machines and runs, which must pass
+      matters: {rel: 6.0e-3, abs: 0.05}    # optional: the smallest change that must fail
     - name: other
       patterns: ["*"]
 
-A value is within tolerance when |now - baseline| <= abs + rel |baseline|.  Value names are the
+A value is within tolerance when |now - baseline| <= abs + rel |baseline|.  ``spread`` and
+``matters`` are checked by the suite (tests/regression/test_tolerance_guard.py): every stored
+baseline value moved by its family's spread passes, moved by what matters fails.  Value names are the
 outcome names of summary.json, ``term_<name>`` for the unweighted objective terms and ``objective``.
 Baseline values are stored with :data:`SIGNIFICANT_DIGITS` significant digits, so ``rel`` must be
 at least :data:`MIN_REL` (rounding then uses at most 5 % of any tolerance).
@@ -29,13 +34,27 @@ MIN_REL = 1e-8
 
 
 @dataclass(frozen=True)
+class Margin:
+    """A difference abs + rel |baseline| (abs in the value's unit)."""
+
+    rel: float
+    abs: float
+
+    def of(self, baseline: float) -> float:
+        return self.abs + self.rel * abs(baseline)
+
+
+@dataclass(frozen=True)
 class Family:
-    """One outcome family: name, fnmatch patterns, relative and absolute tolerance."""
+    """One outcome family: name, fnmatch patterns, relative and absolute tolerance, and optionally
+    the measured spread it must accept and the change that matters, which it must refuse."""
 
     name: str
     patterns: tuple
     rel: float
     abs: float
+    spread: Margin | None = None
+    matters: Margin | None = None
 
     def allowed(self, baseline: float) -> float:
         """The largest accepted |now - baseline| for this baseline value (value's unit)."""
@@ -71,18 +90,29 @@ def load_tolerances(path: str | Path) -> Tolerances:
     families = []
     for i, entry in enumerate(data["families"]):
         where = f"{path}: families[{i}]"
-        if not isinstance(entry, dict) or set(entry) - {"name", "patterns", "rel", "abs"}:
-            raise BaselineError(f"{where}: expected keys name, patterns, rel, abs")
+        if not isinstance(entry, dict) or set(entry) - {"name", "patterns", "rel", "abs", "spread", "matters"}:
+            raise BaselineError(f"{where}: expected keys name, patterns, rel, abs (and spread, matters)")
         patterns = entry.get("patterns")
         if not isinstance(entry.get("name"), str) or not isinstance(patterns, list) or not patterns \
                 or not all(isinstance(p, str) for p in patterns):
             raise BaselineError(f"{where}: needs a 'name' and a non-empty list of string 'patterns'")
-        rel, absolute = entry.get("rel", MIN_REL), entry.get("abs", 0.0)
-        for key, value in (("rel", rel), ("abs", absolute)):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
-                raise BaselineError(f"{where}.{key}: must be a number >= 0, got {value!r}")
+        rel, absolute = _number(entry.get("rel", MIN_REL), f"{where}.rel"), _number(entry.get("abs", 0.0), f"{where}.abs")
         if rel < MIN_REL:
             raise BaselineError(f"{where}.rel: must be at least {MIN_REL:g} (baselines keep "
                                 f"{SIGNIFICANT_DIGITS} significant digits), got {rel!r}")
-        families.append(Family(entry["name"], tuple(patterns), float(rel), float(absolute)))
+        margins = {key: _margin(entry[key], f"{where}.{key}") if key in entry else None
+                   for key in ("spread", "matters")}
+        families.append(Family(entry["name"], tuple(patterns), rel, absolute, **margins))
     return Tolerances(path, tuple(families))
+
+
+def _number(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0:
+        raise BaselineError(f"{where}: must be a number >= 0, got {value!r}")
+    return float(value)
+
+
+def _margin(entry, where: str) -> Margin:
+    if not isinstance(entry, dict) or set(entry) != {"rel", "abs"}:
+        raise BaselineError(f"{where}: expected {{rel: R, abs: A}}, got {entry!r}")
+    return Margin(_number(entry["rel"], f"{where}.rel"), _number(entry["abs"], f"{where}.abs"))

@@ -1,12 +1,17 @@
 # regression/gait_torques: the torque-driven model (six joint torques, section 6.5), full cycle,
 # 24 points, coarse solver, from the kinematics of the shipped reference solution.  Effort is the
 # squared joint torque (N^2 m^2), hence its small weight (10 ran into the iteration limit).
+# The reference gives this model its kinematics with zero torques, which is no solution of this
+# problem, so the solve keeps IPOPT's own barrier start (mu_init 0.1, bound_push = bound_frac = 0.01)
+# instead of the warm-start settings of a start at a solution: with those it took 329-489 iterations
+# and ended Restoration_Failed (objective 24.0) under three of six emulated processors
+# (tools/regression_spread.sh, 2026-12-23); with these, 152-305 iterations, every one at 1.0030056.
 name: gait_torques
 description: regression, torque-driven gait, 24 nodes
 task: gait
 options:
   model: {preset: gait2d_torques}
-  solver: {preset: coarse}
+  solver: {preset: coarse, mu_init: 0.1, bound_push: 0.01, bound_frac: 0.01}
   problem:
     nodes: 24
     cycle: full

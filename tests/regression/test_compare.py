@@ -88,6 +88,10 @@ def test_stored_precision_is_far_below_the_smallest_relative_tolerance():
     ("version: 1\nfamilies: [{name: a, patterns: ['*'], rel: 1.0e-12}]\n", "at least"),
     ("version: 1\nfamilies: [{name: a, patterns: [], rel: 0.1}]\n", "non-empty"),
     ("version: 1\nfamilies: [{name: a, patterns: ['*'], abs: -1}]\n", ">= 0"),
+    ("version: 1\nfamilies: [{name: a, patterns: ['*'], abs: .nan}]\n", r"families\[0\]\.abs: must be a number >= 0"),
+    ("version: 1\nfamilies: [{name: a, patterns: ['*'], spread: {rel: 0.1}}]\n", r"families\[0\]\.spread: expected"),
+    ("version: 1\nfamilies: [{name: a, patterns: ['*'], matters: {rel: 0.1, abs: x}}]\n",
+     r"families\[0\]\.matters\.abs: must be a number"),
 ])
 def test_bad_tolerance_files_are_rejected(tmp_path, text, message):
     path = tmp_path / "t.yaml"
