@@ -56,11 +56,14 @@ sweep share gets the value's 1-based position: values [0.01, 0.01, 0.001] are '0
 
 Limits (checked before anything is expanded; each error names the file, field and line):
   subjects.count and subjects.explicit <= 10,000 subjects; drawn subjects within 10-300 kg and
-  0.5-3 m; a factor's values list or range.num <= MAX_VALUES = 10,000 levels; replicates <=
-  MAX_REPLICATES = 1,000; the job count (subjects x replicates x combinations, zip groups
-  element-wise, ``within`` factors only where they apply), computed arithmetically, <= MAX_JOBS =
-  100,000; NaN and infinity are refused in every number; no control character in output_folder
-  (names allow only the characters above).
+  0.5-3 m, so mass_kg.mean within 10-300 kg and bmi_kg_per_m2.mean within 1.11-1200 kg/m^2 (the BMIs
+  of such bodies), each sd >= 0 and at most the width of that range; subjects.seed 0 .. 2**32-1
+  (numpy's SeedSequence takes no negative seed); a factor's values list or range.num <= MAX_VALUES =
+  10,000 levels; replicates <= MAX_REPLICATES = 1,000; the job count (subjects x replicates x
+  combinations, zip groups element-wise, ``within`` factors only where they apply), computed
+  arithmetically, <= MAX_JOBS = 100,000; NaN and infinity are refused in every number; no control
+  character in output_folder (names allow only the characters above).  Option values (also those of
+  ranges and sweeps) are checked by the task's options model, gaitstudy.tasks.options.
 The YAML file itself is limited by gaitstudy.study.loader (size, encoding, nesting, aliases, nodes,
 duplicate keys).
 """
@@ -76,6 +79,7 @@ from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo,
                       model_validator)
 
 from .loader import StudyError, line_of
+from .subjects import HEIGHT_M, MASS_KG
 
 #: The task names of gaitstudy.tasks.TASKS, spelt here so the schema (and the report) import no task
 #: code; tests/study/test_schema.py checks that they agree.
@@ -85,6 +89,8 @@ MAX_VALUES = 10_000
 MAX_JOBS = 100_000
 MAX_SUBJECTS = 10_000
 MAX_REPLICATES = 1_000
+#: The BMIs (kg/m^2) of the bodies a drawn subject may have (subjects.MASS_KG, subjects.HEIGHT_M).
+BMI_KG_PER_M2 = (MASS_KG[0] / HEIGHT_M[1] ** 2, MASS_KG[1] / HEIGHT_M[0] ** 2)
 #: summary.csv columns beside the factor columns (docs/results-format.md), so no factor may take them.
 RESERVED_FACTOR_NAMES = ("job_id", "task", "subject", "condition", "status", "success", "iterations",
                          "wall_time_s", "objective", "replicate")
@@ -100,11 +106,18 @@ def _as_name(value):
     return value if isinstance(value, str) or not isinstance(value, (int, float)) else value_name(value)
 
 
-class Distribution(Strict):
-    """Normal distribution N(mean, sd)."""
+class MassDistribution(Strict):
+    """Body mass ~ N(mean, sd) (kg): the mean within MASS_KG, the SD at most its width."""
 
-    mean: float
-    sd: float = Field(0.0, ge=0)
+    mean: float = Field(gt=MASS_KG[0], lt=MASS_KG[1])
+    sd: float = Field(0.0, ge=0, le=MASS_KG[1] - MASS_KG[0])
+
+
+class BmiDistribution(Strict):
+    """BMI ~ N(mean, sd) (kg/m^2): the mean within BMI_KG_PER_M2, the SD at most its width."""
+
+    mean: float = Field(gt=BMI_KG_PER_M2[0], lt=BMI_KG_PER_M2[1])
+    sd: float = Field(0.0, ge=0, le=BMI_KG_PER_M2[1] - BMI_KG_PER_M2[0])
 
 
 class ExplicitSubject(Strict):
@@ -117,9 +130,9 @@ class Subjects(Strict):
     factors are 1 unless muscle_sd is given)."""
 
     count: Optional[int] = Field(None, ge=1, le=MAX_SUBJECTS)
-    seed: int = 0
-    mass_kg: Distribution = Distribution(mean=75.0, sd=10.0)
-    bmi_kg_per_m2: Distribution = Distribution(mean=23.0, sd=2.7)
+    seed: int = Field(0, ge=0, lt=2 ** 32)
+    mass_kg: MassDistribution = MassDistribution(mean=75.0, sd=10.0)
+    bmi_kg_per_m2: BmiDistribution = BmiDistribution(mean=23.0, sd=2.7)
     muscle_sd: Optional[float] = Field(None, ge=0, lt=0.5)
     explicit: Optional[list[ExplicitSubject]] = Field(None, min_length=1, max_length=MAX_SUBJECTS)
 

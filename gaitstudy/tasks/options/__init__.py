@@ -8,6 +8,10 @@ validate accepts, the task accepts.  The field descriptions of the models are th
 
 Numbers are strict: a bool or a string is not a number, an integer field refuses 12.5 and 12.0,
 NaN and infinity are refused.  A list where the model has a fixed-length tuple is accepted.
+Every number has a range (in its description): the sign its meaning needs, and limits orders of
+magnitude beyond any plausible value, so nothing reaches numpy, CasADi or IPOPT that they cannot take
+(a Python float squared beyond 1.3e154 raises OverflowError, a divisor that underflows to 0 raises
+ZeroDivisionError, IPOPT reads a bound of 1e19 as none and refuses integer options beyond 2**31 - 1).
 """
 
 from __future__ import annotations
@@ -20,12 +24,19 @@ from ..base import TaskError
 
 #: IPOPT iteration limit of every task (max_iter), a guard against typos such as 3000000.
 MAX_ITER = 100_000
+#: Largest bound of a feedback gain (an NLP variable bound; IPOPT reads 1e19 as no bound).
+MAX_GAIN = 1e6
 
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False)]
 Positive = Annotated[Number, Field(gt=0)]
 NonNegative = Annotated[Number, Field(ge=0)]
 Integer = Annotated[int, Strict()]
 Iterations = Annotated[Integer, Field(ge=1, le=MAX_ITER)]
+#: An IPOPT tolerance (tol, constr_viol_tol): above 1 any start would pass.
+Tolerance = Annotated[Positive, Field(le=1)]
+#: IPOPT's initial barrier parameter mu_init (IPOPT's default 0.1).
+MuInit = Annotated[Positive, Field(le=1000)]
+Gain = Annotated[NonNegative, Field(le=MAX_GAIN)]
 Flag = Annotated[bool, Strict()]
 
 Model = TypeVar("Model", bound=BaseModel)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 from functools import lru_cache
-from typing import ClassVar, Literal, Optional, Union
+from typing import Annotated, ClassVar, Literal, Optional, Union
 
 from pydantic import Field, field_validator, model_validator
 
@@ -19,12 +19,20 @@ from ...model.parameters import (ACTUATIONS, ContactParameters, ModelParameters,
 from ...model.scaling import scale_body
 from ...ocp.problem import (CYCLES, DEFAULT_SPEEDS, EFFORT_OF, HESSIANS, METABOLIC_MODELS, METABOLIC_PER,
                             MUMPS_SCALINGS, SCHEMES, TERMS, GaitProblem, SolverSettings)
-from . import Flag, Integer, Iterations, NonNegative, Number, Positive, RuleError, Section, register
+from . import Flag, Integer, Iterations, MuInit, NonNegative, Number, RuleError, Section, Tolerance, register
 
 #: Upper limit of ``problem.nodes`` (the NLP grows linearly: about 66 variables per node).
 MAX_NODES = 1000
 #: At most this many continuation speeds in ``start.speeds`` (each is one solve).
 MAX_SPEEDS = 20
+#: Walking speeds (problem.speed_m_per_s, start.speeds) up to this (m/s; sprinting is about 10).
+MAX_SPEED_M_PER_S = 10.0
+#: Gait cycle durations (problem.duration_s, duration_bounds_s) within this (s).
+DURATION_S = (0.01, 10.0)
+#: Largest weight of an objective term, and largest eps of an upper bound on one (a term is a cost, >= 0).
+MAX_WEIGHT = 1e6
+#: Largest magnitude of a bound in problem.bounds (an NLP variable bound; IPOPT reads 1e19 as none).
+MAX_BOUND = 1e6
 #: The body the options are checked with when no subject is given (the gait2d reference).
 REFERENCE_SUBJECT = {"height_m": 1.80, "mass_kg": 75.0, "muscle_factors": {}}
 
@@ -32,7 +40,11 @@ _MODEL = {f.name: f.default for f in fields(ModelParameters) if f.name in ("actu
 _CONTACT, _PASSIVE, _MUSCLE = ContactParameters(), PassiveJointParameters(), MuscleConstants()
 _PROSTHESIS, _SOLVER, _PROBLEM = ProsthesisParameters(), SolverSettings(), GaitProblem()
 
-Range = tuple[Number, Number]
+Angle = Annotated[Number, Field(ge=-180, le=180)]
+Bound = Annotated[Number, Field(ge=-MAX_BOUND, le=MAX_BOUND)]
+Speed = Annotated[NonNegative, Field(le=MAX_SPEED_M_PER_S)]
+Duration = Annotated[Number, Field(ge=DURATION_S[0], le=DURATION_S[1])]
+Weight = Annotated[NonNegative, Field(le=MAX_WEIGHT)]
 _SCALINGS = ", ".join(map(str, MUMPS_SCALINGS))  # solver.mumps_scaling's values, as text
 Term = Literal[TERMS]
 
@@ -61,28 +73,35 @@ class ContactOptions(_Part):
     """Ground contact at heel and toe (eq 2.29-2.31); defaults of ContactParameters."""
 
     builds = ContactParameters
-    stiffness_n_per_m: NonNegative = Field(_CONTACT.stiffness_n_per_m, description="contact stiffness k1 (N/m), >= 0")
-    damping_s_per_m: NonNegative = Field(_CONTACT.damping_s_per_m, description="contact damping (s/m), >= 0")
-    ground_spring_n_per_m: NonNegative = Field(_CONTACT.ground_spring_n_per_m,
-                                               description="small spring above the ground (N/m), >= 0")
-    transition_m: Positive = Field(_CONTACT.transition_m, description="smoothing depth of the contact (m), > 0")
-    friction: NonNegative = Field(_CONTACT.friction, description="friction coefficient, >= 0")
-    friction_velocity_m_per_s: Positive = Field(_CONTACT.friction_velocity_m_per_s,
-                                                description="slip velocity of full friction (m/s), > 0")
+    stiffness_n_per_m: NonNegative = Field(_CONTACT.stiffness_n_per_m, le=1e8,
+                                           description="contact stiffness k1 (N/m), 0..1e8")
+    damping_s_per_m: NonNegative = Field(_CONTACT.damping_s_per_m, le=1000,
+                                         description="contact damping (s/m), 0..1000")
+    ground_spring_n_per_m: NonNegative = Field(_CONTACT.ground_spring_n_per_m, le=1e6,
+                                               description="small spring above the ground (N/m), 0..1e6")
+    transition_m: Number = Field(_CONTACT.transition_m, ge=1e-6, le=0.1,
+                                 description="smoothing depth of the contact (m), 1e-6..0.1")
+    friction: NonNegative = Field(_CONTACT.friction, le=10, description="friction coefficient, 0..10")
+    friction_velocity_m_per_s: Number = Field(_CONTACT.friction_velocity_m_per_s, ge=1e-6, le=10,
+                                              description="slip velocity of full friction (m/s), 1e-6..10")
 
 
 class PassiveOptions(_Part):
     """Range-of-motion moments of the joints; defaults of PassiveJointParameters."""
 
     builds = PassiveJointParameters
-    hip_range_deg: Range = Field(_PASSIVE.hip_range_deg, description="[min, max] hip angle (deg), min < max")
-    knee_range_deg: Range = Field(_PASSIVE.knee_range_deg, description="[min, max] knee angle (deg), min < max")
-    ankle_range_deg: Range = Field(_PASSIVE.ankle_range_deg, description="[min, max] ankle angle (deg), min < max")
-    stiffness_nm_per_rad: NonNegative = Field(_PASSIVE.stiffness_nm_per_rad,
-                                              description="stiffness beyond the range (N m/rad), >= 0")
-    transition_deg: Positive = Field(_PASSIVE.transition_deg, description="smoothing width (deg), > 0")
-    damping_nms_per_rad: NonNegative = Field(_PASSIVE.damping_nms_per_rad,
-                                             description="joint damping (N m s/rad), >= 0")
+    hip_range_deg: tuple[Angle, Angle] = Field(_PASSIVE.hip_range_deg,
+                                               description="[min, max] hip angle (deg), -180 <= min < max <= 180")
+    knee_range_deg: tuple[Angle, Angle] = Field(_PASSIVE.knee_range_deg,
+                                                description="[min, max] knee angle (deg), -180 <= min < max <= 180")
+    ankle_range_deg: tuple[Angle, Angle] = Field(_PASSIVE.ankle_range_deg,
+                                                 description="[min, max] ankle angle (deg), -180 <= min < max <= 180")
+    stiffness_nm_per_rad: NonNegative = Field(_PASSIVE.stiffness_nm_per_rad, le=1e6,
+                                              description="stiffness beyond the range (N m/rad), 0..1e6")
+    transition_deg: Number = Field(_PASSIVE.transition_deg, ge=1e-3, le=90,
+                                   description="smoothing width (deg), 1e-3..90")
+    damping_nms_per_rad: NonNegative = Field(_PASSIVE.damping_nms_per_rad, le=1000,
+                                             description="joint damping (N m s/rad), 0..1000")
 
     @field_validator("hip_range_deg", "knee_range_deg", "ankle_range_deg")
     @classmethod
@@ -94,16 +113,21 @@ class MuscleConstantOptions(_Part):
     """Constants shared by all muscles (section 2.6.1); defaults of MuscleConstants."""
 
     builds = MuscleConstants
-    vmax_lceopt_per_s: Positive = Field(_MUSCLE.vmax_lceopt_per_s, description="maximal shortening velocity (Lceopt/s)")
-    hill_a: Positive = Field(_MUSCLE.hill_a, description="Hill's a/Fiso of the force-velocity curve, > 0")
-    gmax: Number = Field(_MUSCLE.gmax, gt=1, description="eccentric force plateau (Fiso), > 1")
-    kpee: NonNegative = Field(_MUSCLE.kpee, description="PEE stiffness (Fiso per Lceopt^2), >= 0")
-    umax: Positive = Field(_MUSCLE.umax, description="SEE strain at Fiso, > 0")
-    k_linear_fiso_per_m: NonNegative = Field(_MUSCLE.k_linear_fiso_per_m, description="linear SEE/PEE stiffness (Fiso/m)")
-    damping_fiso_s_per_lceopt: NonNegative = Field(_MUSCLE.damping_fiso_s_per_lceopt,
-                                                   description="CE damping (Fiso s/Lceopt), >= 0")
-    c1_per_s: NonNegative = Field(_MUSCLE.c1_per_s, description="activation rate constant c1 (1/s), >= 0")
-    c2_per_s: Positive = Field(_MUSCLE.c2_per_s, description="deactivation rate constant c2 (1/s), > 0")
+    vmax_lceopt_per_s: Number = Field(_MUSCLE.vmax_lceopt_per_s, ge=0.1, le=100,
+                                      description="maximal shortening velocity (Lceopt/s), 0.1..100")
+    hill_a: Number = Field(_MUSCLE.hill_a, ge=1e-3, le=10,
+                           description="Hill's a/Fiso of the force-velocity curve, 1e-3..10")
+    gmax: Number = Field(_MUSCLE.gmax, gt=1, le=10, description="eccentric force plateau (Fiso), > 1, <= 10")
+    kpee: NonNegative = Field(_MUSCLE.kpee, le=1000, description="PEE stiffness (Fiso per Lceopt^2), 0..1000")
+    umax: Number = Field(_MUSCLE.umax, ge=1e-3, le=1, description="SEE strain at Fiso, 1e-3..1")
+    k_linear_fiso_per_m: NonNegative = Field(_MUSCLE.k_linear_fiso_per_m, le=1000,
+                                             description="linear SEE/PEE stiffness (Fiso/m), 0..1000")
+    damping_fiso_s_per_lceopt: NonNegative = Field(_MUSCLE.damping_fiso_s_per_lceopt, le=10,
+                                                   description="CE damping (Fiso s/Lceopt), 0..10")
+    c1_per_s: NonNegative = Field(_MUSCLE.c1_per_s, le=1000,
+                                  description="activation rate constant c1 (1/s), 0..1000")
+    c2_per_s: Number = Field(_MUSCLE.c2_per_s, ge=1e-3, le=1000,
+                             description="deactivation rate constant c2 (1/s), 1e-3..1000")
 
 
 class ProsthesisOptions(_Part):
@@ -111,22 +135,23 @@ class ProsthesisOptions(_Part):
 
     builds = ProsthesisParameters
     side: Literal[layout.SIDES] = Field(_PROSTHESIS.side, description="right | left")
-    ankle_stiffness_nm_per_rad: NonNegative = Field(_PROSTHESIS.ankle_stiffness_nm_per_rad,
-                                                    description="prosthetic ankle stiffness K (N m/rad), >= 0")
-    ankle_damping_nms_per_rad: NonNegative = Field(_PROSTHESIS.ankle_damping_nms_per_rad,
-                                                   description="prosthetic ankle damping B (N m s/rad), >= 0")
-    ankle_neutral_deg: Number = Field(_PROSTHESIS.ankle_neutral_deg, description="neutral ankle angle (deg)")
-    alignment_flexion_deg: Number = Field(_PROSTHESIS.alignment_flexion_deg,
-                                          description="socket flexion, applied at the knee (deg)")
-    alignment_translation_mm: Number = Field(_PROSTHESIS.alignment_translation_mm,
-                                             description="anterior socket translation (mm)")
+    ankle_stiffness_nm_per_rad: NonNegative = Field(_PROSTHESIS.ankle_stiffness_nm_per_rad, le=1e5,
+                                                    description="prosthetic ankle stiffness K (N m/rad), 0..1e5")
+    ankle_damping_nms_per_rad: NonNegative = Field(_PROSTHESIS.ankle_damping_nms_per_rad, le=1000,
+                                                   description="prosthetic ankle damping B (N m s/rad), 0..1000")
+    ankle_neutral_deg: Number = Field(_PROSTHESIS.ankle_neutral_deg, ge=-90, le=90,
+                                      description="neutral ankle angle (deg), -90..90")
+    alignment_flexion_deg: Number = Field(_PROSTHESIS.alignment_flexion_deg, ge=-90, le=90,
+                                          description="socket flexion, applied at the knee (deg), -90..90")
+    alignment_translation_mm: Number = Field(_PROSTHESIS.alignment_translation_mm, ge=-500, le=500,
+                                             description="anterior socket translation (mm), -500..500")
 
 
 class ModelOptions(Section):
     """The musculoskeletal model (ModelParameters without the body, which the subject scales)."""
 
     actuation: Literal[ACTUATIONS] = Field(_MODEL["actuation"], description="muscles (16) | torques (6 joints)")
-    gravity_m_per_s2: NonNegative = Field(_MODEL["gravity_m_per_s2"], description="gravity (m/s^2), >= 0")
+    gravity_m_per_s2: NonNegative = Field(_MODEL["gravity_m_per_s2"], le=100, description="gravity (m/s^2), 0..100")
     prosthesis: Optional[ProsthesisOptions] = Field(None, description="null: able-bodied; else prosthesis fields")
     contact: ContactOptions = Field(default_factory=ContactOptions)
     passive: PassiveOptions = Field(default_factory=PassiveOptions)
@@ -145,20 +170,25 @@ class ProblemOptions(Section):
                            description=f"collocation points per simulated interval, 4..{MAX_NODES}")
     scheme: Literal[SCHEMES] = Field(_PROBLEM.scheme, description=" | ".join(SCHEMES))
     cycle: Literal[CYCLES] = Field(_PROBLEM.cycle, description="full | half (left/right symmetric model only)")
-    speed_m_per_s: NonNegative = Field(_PROBLEM.speed_m_per_s, description="walking speed (m/s), >= 0")
-    duration_s: Optional[Positive] = Field(_PROBLEM.duration_s, description="cycle duration (s); null: free")
-    duration_bounds_s: tuple[Positive, Positive] = Field(
-        _PROBLEM.duration_bounds_s, description="[min, max] of a free duration (s), 0 < min < max")
-    weights: dict[Term, NonNegative] = Field(
+    speed_m_per_s: Speed = Field(_PROBLEM.speed_m_per_s, description=f"walking speed (m/s), 0..{MAX_SPEED_M_PER_S:g}")
+    duration_s: Optional[Duration] = Field(
+        _PROBLEM.duration_s, description=f"cycle duration (s), {DURATION_S[0]:g}..{DURATION_S[1]:g}; null: free")
+    duration_bounds_s: tuple[Duration, Duration] = Field(
+        _PROBLEM.duration_bounds_s, description=f"[min, max] of a free duration (s), {DURATION_S[0]:g} <= min < max "
+                                                f"<= {DURATION_S[1]:g}")
+    weights: dict[Term, Weight] = Field(
         default_factory=lambda: dict(_PROBLEM.weights),
-        description=f"term -> weight >= 0 (replaces the default as a whole); terms {', '.join(TERMS)}")
-    upper_bounds: dict[Term, Number] = Field(
-        default_factory=dict, description="term -> eps: the constraint J_t <= eps instead of a weight")
-    bounds: dict[str, Range] = Field(
-        default_factory=dict, description="state or control name (model.layout) -> [lower, upper], lower <= upper")
+        description=f"term -> weight 0..{MAX_WEIGHT:g} (replaces the default as a whole); terms {', '.join(TERMS)}")
+    upper_bounds: dict[Term, Weight] = Field(
+        default_factory=dict, description=f"term -> eps, 0..{MAX_WEIGHT:g} (a term is a cost, >= 0): the constraint "
+                                          "J_t <= eps instead of a weight")
+    bounds: dict[str, tuple[Bound, Bound]] = Field(
+        default_factory=dict, description="state or control name (model.layout) -> [lower, upper], "
+                                          f"-{MAX_BOUND:g} <= lower <= upper <= {MAX_BOUND:g}")
     metabolic_model: Literal[METABOLIC_MODELS] = Field(_PROBLEM.metabolic_model, description=" | ".join(METABOLIC_MODELS))
     metabolic_per: Literal[METABOLIC_PER] = Field(_PROBLEM.metabolic_per, description="distance | time")
-    metabolic_epsilon: Positive = Field(_PROBLEM.metabolic_epsilon, description="smoothing of the metabolic term, > 0")
+    metabolic_epsilon: Number = Field(_PROBLEM.metabolic_epsilon, ge=1e-6, le=10,
+                                      description="smoothing of the metabolic term, 1e-6..10")
     effort_of: Literal[EFFORT_OF] = Field(_PROBLEM.effort_of, description="effort squares the excitations "
                                           "(eq 3.2) or the activations (eq 5.26; muscle-driven model only)")
 
@@ -194,8 +224,8 @@ class SolverOptions(_Part):
 
     builds = SolverSettings
     hessian: Literal[HESSIANS] = Field(_SOLVER.hessian, description=" | ".join(HESSIANS))
-    tol: Positive = Field(_SOLVER.tol, description="IPOPT tol, > 0")
-    constraint_tol: Positive = Field(_SOLVER.constraint_tol, description="IPOPT constr_viol_tol, > 0")
+    tol: Tolerance = Field(_SOLVER.tol, description="IPOPT tol, 0 < tol <= 1")
+    constraint_tol: Tolerance = Field(_SOLVER.constraint_tol, description="IPOPT constr_viol_tol, 0 < tol <= 1")
     max_iter: Iterations = Field(_SOLVER.max_iter, description="IPOPT iteration limit, 1..100000")
     mumps_pivot_order: Integer = Field(_SOLVER.mumps_pivot_order, ge=0, le=7,
                                        description="MUMPS ordering 0..7 (5: METIS, 7: automatic)")
@@ -210,9 +240,9 @@ class SolverOptions(_Part):
     max_soc: Integer = Field(_SOLVER.max_soc, ge=0, le=100,
                              description="IPOPT second-order corrections per trial step 0..100 (0: none)")
     print_level: Integer = Field(_SOLVER.print_level, ge=0, le=12, description="IPOPT output 0..12")
-    mu_init: Optional[Positive] = Field(_SOLVER.mu_init, description="IPOPT mu_init, > 0; null: IPOPT's default 0.1, "
-                                        "or 1e-6 where a gait task's solve starts at a solution (the reference "
-                                        "guess, a guess job)")
+    mu_init: Optional[MuInit] = Field(_SOLVER.mu_init, description="IPOPT mu_init, in (0, 1000]; null: IPOPT's default "
+                                      "0.1, or 1e-6 where a gait task's solve starts at a solution (the reference "
+                                      "guess, a guess job)")
     bound_push: Optional[Number] = Field(_SOLVER.bound_push, gt=0, lt=1,
                                          description="IPOPT bound_push, in (0, 1); null: IPOPT's default "
                                                      "0.01, or 1e-8 from a solution (as mu_init)")
@@ -237,9 +267,10 @@ class StartOptions(Section):
     guess: Literal["standing", "winter", "random", "random_gait", "reference"] = Field(
         "standing", description="standing posture, Winter's data, random (uniform at every point, seeded), "
                                 "random_gait (a random periodic gait, seeded), or the stored reference solution")
-    speeds: tuple[NonNegative, ...] = Field(
+    speeds: tuple[Speed, ...] = Field(
         DEFAULT_SPEEDS, max_length=MAX_SPEEDS,
-        description=f"continuation speeds (m/s) solved before the problem's speed, at most {MAX_SPEEDS}; [] solves it directly")
+        description=f"continuation speeds (m/s, each 0..{MAX_SPEED_M_PER_S:g}) solved before the problem's speed, "
+                    f"at most {MAX_SPEEDS}; [] solves it directly")
     coarse_nodes: Union[Literal["auto", "off"], Integer] = Field(
         "auto", description="solve the speed continuation on this many points per simulated interval first, "
                             "then the problem's points from it: a number below problem.nodes (even with an "
@@ -266,7 +297,8 @@ class AcceptOptions(Section):
     min_within_sd: Optional[Number] = Field(
         None, ge=0, le=1, description="every tracked signal (joint angles, GRF) within 1 SD of Winter's mean over "
                                       "at least this fraction of the cycle, 0..1; null: no check")
-    max_objective: Optional[Number] = Field(None, description="the objective at most this; null: no check")
+    max_objective: Optional[Number] = Field(None, description="the objective at most this (any finite number, only "
+                                                              "compared); null: no check")
 
 
 @register

@@ -14,7 +14,7 @@ from typing import Literal, Optional
 from pydantic import Field, field_validator, model_validator
 
 from ...model import layout
-from . import Integer, NonNegative, RuleError, Section, register
+from . import MAX_GAIN, Gain, Integer, NonNegative, RuleError, Section, register
 from .gait import AcceptOptions, GaitOptions
 
 DISTRIBUTIONS = ("uniform", "gaussian")
@@ -22,6 +22,8 @@ FEEDBACK = ("shared", "none")
 TERMS = ("tracking", "effort", "regularisation")
 #: At most this many cycles, and this many points in the whole series (cycles x nodes).
 MAX_CYCLES, MAX_SERIES_POINTS = 50, 1200
+#: Largest noise amplitude (N m; the joint moments of walking are below 200 N m).
+MAX_AMPLITUDE_NM = 1e4
 
 
 class NoiseOptions(Section):
@@ -29,18 +31,19 @@ class NoiseOptions(Section):
 
     cycles: Integer = Field(10, ge=1, le=MAX_CYCLES,
                             description=f"N_s simulated intervals in the series, 1..{MAX_CYCLES}")
-    amplitude_nm: NonNegative = Field(0.0, description="noise amplitude (uniform: values in [-A, A]; "
-                                                        "gaussian: SD) on the joint moments (N m); 0: none")
+    amplitude_nm: NonNegative = Field(0.0, le=MAX_AMPLITUDE_NM,
+                                      description="noise amplitude (uniform: values in [-A, A]; gaussian: SD) on "
+                                                  f"the joint moments (N m), 0..{MAX_AMPLITUDE_NM:g}; 0: none")
     distribution: Literal[DISTRIBUTIONS] = Field("uniform", description=" | ".join(DISTRIBUTIONS))
-    seed: Optional[Integer] = Field(None, ge=0, lt=2 ** 32, description="seed of the noise sample; null: the "
-                                                                         "job's seed (each job its own sample)")
+    seed: Optional[Integer] = Field(None, ge=0, lt=2 ** 32, description="seed of the noise sample, 0..2**32-1; null: "
+                                                                         "the job's seed (each job its own sample)")
     joints: tuple[Literal[layout.JOINTS], ...] = Field(
         layout.JOINTS, min_length=1, description=f"joints the noise enters, of {', '.join(layout.JOINTS)}")
     feedback: Literal[FEEDBACK] = Field("shared", description="shared (u0 + Kp A theta + Kd A omega, one "
                                                               "gain pair) | none (u = u0)")
-    max_gain_p: NonNegative = Field(1000.0, description="bound |Kp| (N m/rad torque-driven, per rad of "
-                                                         "muscle stretch in Lceopt muscle-driven)")
-    max_gain_d: NonNegative = Field(100.0, description="bound |Kd| (N m s/rad, or s per Lceopt)")
+    max_gain_p: Gain = Field(1000.0, description=f"bound |Kp| (N m/rad torque-driven, per rad of muscle stretch "
+                                                 f"in Lceopt muscle-driven), 0..{MAX_GAIN:g}")
+    max_gain_d: Gain = Field(100.0, description=f"bound |Kd| (N m s/rad, or s per Lceopt), 0..{MAX_GAIN:g}")
 
     @field_validator("joints")
     @classmethod

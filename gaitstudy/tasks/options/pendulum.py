@@ -12,7 +12,8 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from . import Integer, Iterations, NonNegative, Positive, RuleError, Section, register
+from . import (MAX_GAIN, Gain, Integer, Iterations, NonNegative, Number, Positive, RuleError, Section, Tolerance,
+               register)
 
 FEEDBACK = ("shared", "per_actuator", "none")
 SCHEMES = ("midpoint", "backward_euler")
@@ -22,6 +23,10 @@ TASK_CONSTRAINTS = ("mean", "circular_mean")
 SWINGUP_MAX_NODES, SWINGUP_MAX_EPISODES, SWINGUP_MAX_NODE_EPISODES = 3000, 1000, 30_000
 #: Limits of the muscle pendulum: nodes, episodes, and their product.
 MUSCLE_MAX_NODES, MUSCLE_MAX_EPISODES, MUSCLE_MAX_NODE_EPISODES = 6000, 100, 8_000
+#: Durations T of both tasks within this (s).
+DURATION_S = (0.01, 1000.0)
+#: Largest noise intensity sigma of both tasks (rad/s^2).
+MAX_SIGMA = 1000.0
 
 
 def _size_rule(opts, max_product: int):
@@ -40,9 +45,11 @@ class SwingupOptions(Section):
     episodes: Integer = Field(30, ge=1, le=SWINGUP_MAX_EPISODES,
                               description=f"N_s episodes, 1..{SWINGUP_MAX_EPISODES}, nodes x episodes <= "
                                           f"{SWINGUP_MAX_NODE_EPISODES} (ignored when sigma = 0: one episode)")
-    duration_s: Positive = Field(10.0, description="T (s)")
-    sigma: NonNegative = Field(0.0, description="noise SD (gaussian) or amplitude (uniform) on the angular "
-                                                "acceleration (rad/s^2), one sample per interval; 0: deterministic")
+    duration_s: Number = Field(10.0, ge=DURATION_S[0], le=DURATION_S[1],
+                               description=f"T (s), {DURATION_S[0]:g}..{DURATION_S[1]:g}")
+    sigma: NonNegative = Field(0.0, le=MAX_SIGMA,
+                               description="noise SD (gaussian) or amplitude (uniform) on the angular acceleration "
+                                           f"(rad/s^2), 0..{MAX_SIGMA:g}, one sample per interval; 0: deterministic")
     noise: Literal[NOISE] = Field("gaussian", description=" | ".join(NOISE))
     feedback: Literal[FEEDBACK] = Field(
         "shared", description="shared (u0 + Kp theta + Kd omega), per_actuator, or none (u = u0)")
@@ -55,11 +62,11 @@ class SwingupOptions(Section):
                                   "all s from upright give (about an RMS deviation of s; 0: all exactly upright)")
     initial_guess: Literal["swing", "random"] = Field("swing", description="swing or random (seeded); "
                                                                             "used without a guess file")
-    length_m: Positive = Field(0.6, description="pendulum length l (m)")
-    mass_kg: Positive = Field(2.0, description="point mass m (kg)")
-    max_gain_p_nm_per_rad: NonNegative = Field(100.0, description="bound |Kp| (N m/rad)")
-    max_gain_d_nms_per_rad: NonNegative = Field(30.0, description="bound |Kd| (N m s/rad)")
-    tol: Positive = Field(1e-6, description="IPOPT tol")
+    length_m: Number = Field(0.6, ge=0.01, le=100, description="pendulum length l (m), 0.01..100")
+    mass_kg: Number = Field(2.0, ge=0.01, le=1000, description="point mass m (kg), 0.01..1000")
+    max_gain_p_nm_per_rad: Gain = Field(100.0, description=f"bound |Kp| (N m/rad), 0..{MAX_GAIN:g}")
+    max_gain_d_nms_per_rad: Gain = Field(30.0, description=f"bound |Kd| (N m s/rad), 0..{MAX_GAIN:g}")
+    tol: Tolerance = Field(1e-6, description="IPOPT tol, 0 < tol <= 1")
     max_iter: Iterations = Field(3000, description="IPOPT iteration limit, 1..100000")
 
     @model_validator(mode="after")
@@ -76,20 +83,24 @@ class MuscleOptions(Section):
     episodes: Integer = Field(1, ge=1, le=MUSCLE_MAX_EPISODES,
                               description=f"N_s episodes (the text: 1, each node a sample), 1..{MUSCLE_MAX_EPISODES}, "
                                           f"nodes x episodes <= {MUSCLE_MAX_NODE_EPISODES}")
-    duration_s: Positive = Field(10.0, description="T (s)")
-    sigma: NonNegative = Field(0.0, description="noise intensity: per-node SD sigma / sqrt(h / s) rad/s^2 on the "
-                                                "angular acceleration; 0: deterministic (one episode, no feedback)")
-    weight: NonNegative = Field(1000.0, description="W of eq 6.24 (1/rad^2)")
+    duration_s: Number = Field(10.0, ge=DURATION_S[0], le=DURATION_S[1],
+                               description=f"T (s), {DURATION_S[0]:g}..{DURATION_S[1]:g}")
+    sigma: NonNegative = Field(0.0, le=MAX_SIGMA,
+                               description=f"noise intensity, 0..{MAX_SIGMA:g}: per-node SD sigma / sqrt(h / s) "
+                                           "rad/s^2 on the angular acceleration; 0: deterministic (one episode, "
+                                           "no feedback)")
+    weight: NonNegative = Field(1000.0, le=1e8, description="W of eq 6.24 (1/rad^2), 0..1e8")
     noise: Literal[NOISE] = Field("gaussian", description=" | ".join(NOISE))
     feedback: Literal[FEEDBACK] = Field(
         "per_actuator", description="per_actuator (Kp_k, Kd_k per muscle), shared (one Kp, Kd) or none")
     scheme: Literal[SCHEMES] = Field("backward_euler", description="backward_euler (the text) | midpoint")
     initial_guess: Literal["upright", "random"] = Field(
         "upright", description="upright (at rest, muscles slack) or random (seeded)")
-    max_open_loop_input: Positive = Field(0.4, description="upper bound of u0 (the text: 0.4)")
-    max_gain_p_per_rad: NonNegative = Field(100.0, description="upper bound of Kp (1/rad)")
-    max_gain_d_s_per_rad: NonNegative = Field(10.0, description="upper bound of Kd (s/rad)")
-    tol: Positive = Field(1e-6, description="IPOPT tol")
+    max_open_loop_input: Positive = Field(0.4, le=1, description="upper bound of u0, an excitation, in (0, 1] "
+                                                                 "(the text: 0.4)")
+    max_gain_p_per_rad: Gain = Field(100.0, description=f"upper bound of Kp (1/rad), 0..{MAX_GAIN:g}")
+    max_gain_d_s_per_rad: Gain = Field(10.0, description=f"upper bound of Kd (s/rad), 0..{MAX_GAIN:g}")
+    tol: Tolerance = Field(1e-6, description="IPOPT tol, 0 < tol <= 1")
     max_iter: Iterations = Field(3000, description="IPOPT iteration limit, 1..100000")
 
     @model_validator(mode="after")

@@ -1,7 +1,7 @@
 # negative mass distribution
 # expect-line: 11
-# expect-field: subjects.mass_kg
-# expect-text: drew a body mass
+# expect-field: subjects.mass_kg.mean
+# expect-text: Input should be greater than 10
 name: g
 description: d
 task: gait
