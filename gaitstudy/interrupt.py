@@ -64,6 +64,29 @@ def install() -> None:
 
 
 @contextmanager
+def blocked():
+    """SIGINT and SIGTERM held pending in this thread during the block, which starts processes: a
+    process (or thread) started here inherits the mask, so a Ctrl-C to the process group cannot cut
+    its start-up short (a Python interpreter's imports), and it calls :func:`unblock` once it handles
+    them.  A signal this process received meanwhile is delivered at the block's end."""
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def unblock() -> None:
+    """Unblock SIGINT and SIGTERM in a process started within :func:`blocked`, after :func:`install`:
+    a signal that arrived during its start is recorded (the next :func:`check` raises), not raised here."""
+    _state.deferring += 1
+    try:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)  # runs the handler of a pending signal
+    finally:
+        _state.deferring -= 1
+
+
+@contextmanager
 def handling():
     """Handle SIGINT and SIGTERM during the block, then restore the previous handlers and forget the
     signal.  Outside the main thread (where Python cannot handle signals) it does nothing."""

@@ -10,6 +10,10 @@ Signals (gaitstudy.interrupt): local workers handle SIGINT and SIGTERM like the 
 reaches the whole process group and aborts their solves); ``close(cancel=True)`` kills them and waits
 until they are gone.  A submit is not cut short by a signal: loky may start a worker there, and a
 worker whose start-up data was half written dies with a traceback (the signal is raised after it).
+Workers (and loky's manager thread, which restarts them) are started with both signals blocked, so a
+Ctrl-C during a worker's start-up (its imports, before its handler exists) is held until the worker
+handles it, instead of printing a KeyboardInterrupt traceback from the worker (seen in 5 of 12 runs
+of ``--jobs 2`` interrupted within 0.6 s of their start).
 Dask workers solve in threads, which signals cannot reach: cancelling releases the run's futures, and
 a solve already running on the cluster finishes there unseen.
 """
@@ -51,7 +55,18 @@ def _start_worker() -> None:
     from joblib.externals.loky import process_executor
 
     interrupt.install()
+    interrupt.unblock()
     process_executor._USE_PSUTIL = False
+
+
+def _starting_workers():
+    """interrupt.blocked() for a block that may start loky workers.  Python 3.11's multiprocessing
+    resource tracker unblocks both signals once it has started (its ensure_running ends with
+    SIG_UNBLOCK rather than restoring the mask), so it is started first, outside the block."""
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()
+    return interrupt.blocked()
 
 
 class LocalBackend:
@@ -61,7 +76,7 @@ class LocalBackend:
         self.workers = workers
         # Not cut short by a signal either: the first call imports joblib (asyncio, ssl), and a signal
         # raised inside that import surfaced as a TypeError instead of Interrupted (seen with SIGTERM).
-        with interrupt.deferred():
+        with interrupt.deferred(), _starting_workers():
             self.executor = self._executor()
 
     def _executor(self):
@@ -73,7 +88,7 @@ class LocalBackend:
                                      initializer=_start_worker)
 
     def submit(self, fn, *args):
-        with interrupt.deferred():
+        with interrupt.deferred(), _starting_workers():
             self.executor = self._executor()
             return self.executor.submit(fn, *args)
 

@@ -3,8 +3,11 @@ failed), no worker left, and a rerun resumes to the results of an uninterrupted 
 
 from __future__ import annotations
 
+import os
 import signal
+import time
 
+import pytest
 from processes import Run, assert_same_results, signal_time, stored_jobs, wait_group_gone, write_study
 
 EXIT_BOUND_S = 10  # hang guard for "stops within about a second"
@@ -70,3 +73,18 @@ def test_sigterm_to_the_main_process_with_two_workers(tmp_path, reference):
     print(f"SIGTERM --jobs 2, main only: exit after {seconds:.2f} s")
     assert stored_jobs(run.root) == {}
     resume(run, reference, jobs=2)
+
+
+@pytest.mark.parametrize("delay_s", [0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+def test_ctrl_c_while_workers_start_prints_no_traceback(tmp_path, delay_s):
+    """A Ctrl-C (SIGINT to the group) while --jobs 2 starts its workers: before workers started with
+    the signals blocked, a worker still importing died with a KeyboardInterrupt traceback (at 4 of
+    these 6 delays)."""
+    run = Run(write_study(tmp_path), tmp_path / "out", "--jobs", "2")
+    run.wait_until(run.handling_signals)
+    time.sleep(delay_s)
+    os.killpg(run.pid, signal.SIGINT)
+    assert run.wait(120) == 130
+    assert "interrupted by SIGINT" in run.output() and "Traceback" not in run.output(), run.output()
+    assert wait_group_gone(run) == [], "worker processes outlived the run"
+
