@@ -8,11 +8,13 @@ Every ``tests/study/bad/*.yaml`` carries its expectation in header comment lines
 
 Files that cannot carry a comment (not UTF-8, binary, too large) are generated into tmp_path by
 GENERATED below, with the same three expectations.  Each file is run as ``python -m gaitstudy
-validate FILE --out TMP`` and ``... run FILE --out TMP`` in a child process, and must exit 2 with
-``FILE:N: field`` on stderr (both commands run at once), no traceback, nothing in TMP, at most 5 s CPU
-and within 500 MiB of address space (RLIMIT_AS: a child that needs more fails with MemoryError; the
-child's ru_maxrss cannot serve, as Linux carries the forking pytest's peak RSS into it across exec;
-RLIMIT_CPU and a wall timeout guard against hangs).
+validate FILE --out TMP`` in a child process, which must exit 2 with ``FILE:N: field`` on stderr, no
+traceback, nothing in TMP, at most 5 s CPU and within 500 MiB of address space (RLIMIT_AS: a child
+that needs more fails with MemoryError; the child's ru_maxrss cannot serve, as Linux carries the
+forking pytest's peak RSS into it across exec; RLIMIT_CPU and a wall timeout guard against hangs).
+Then ``run FILE --out TMP`` (which reads the file through the same loader and schema) must do the
+same, in this process (typer's CliRunner, its CPU time measured), which halves the suite's cost
+here; tests/study/test_numeric_boundaries.py runs ``run`` on a bad file as a child process too.
 """
 
 from __future__ import annotations
@@ -23,10 +25,13 @@ import subprocess
 import sys
 import tempfile
 import threading
-from concurrent.futures import ThreadPoolExecutor
+import time
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
+
+from gaitstudy.cli import app
 
 BAD = Path(__file__).parent / "bad"
 FILES = sorted(BAD.glob("*.yaml"))
@@ -77,12 +82,19 @@ def run_cli(*args: str) -> tuple[int, str, float]:
         return proc.returncode, err.read().decode("utf-8", "replace"), usage.ru_utime + usage.ru_stime
 
 
+def run_in_process(*args: str) -> tuple[int, str, float]:
+    """(exit code, stderr, CPU seconds) of ``gaitstudy ARGS`` in this process."""
+    start = time.process_time()
+    result = CliRunner().invoke(app, list(args))
+    return result.exit_code, result.stderr, time.process_time() - start
+
+
 def check(path: Path, line, field: str, text: str | None, out: Path) -> None:
-    """validate and run (two child processes at once) each refuse the file as expected."""
-    commands = ("validate", "run")
-    with ThreadPoolExecutor(2) as pool:
-        results = list(pool.map(lambda command: run_cli(command, str(path), "--out", str(out)), commands))
-    for command, (code, stderr, cpu) in zip(commands, results):
+    """validate (a child process under limits), then run (in this process), each refuse the file as
+    expected."""
+    results = [run_cli("validate", str(path), "--out", str(out))]
+    results.append(run_in_process("run", str(path), "--out", str(out)))
+    for command, (code, stderr, cpu) in zip(("validate", "run"), results):
         where = f"{command} {path.name}: {stderr[-600:]}"
         assert code == 2, where
         assert f"{path}:{line}:" in stderr, where
