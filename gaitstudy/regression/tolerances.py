@@ -96,7 +96,8 @@ def load_tolerances(path: str | Path) -> Tolerances:
         if not isinstance(entry.get("name"), str) or not isinstance(patterns, list) or not patterns \
                 or not all(isinstance(p, str) for p in patterns):
             raise BaselineError(f"{where}: needs a 'name' and a non-empty list of string 'patterns'")
-        rel, absolute = _number(entry.get("rel", MIN_REL), f"{where}.rel"), _number(entry.get("abs", 0.0), f"{where}.abs")
+        rel = _number(entry.get("rel", MIN_REL), f"{where}.rel")
+        absolute = _number(entry.get("abs", 0.0), f"{where}.abs")
         if rel < MIN_REL:
             raise BaselineError(f"{where}.rel: must be at least {MIN_REL:g} (baselines keep "
                                 f"{SIGNIFICANT_DIGITS} significant digits), got {rel!r}")
