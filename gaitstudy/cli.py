@@ -213,16 +213,32 @@ def report(study_dir: Path = typer.Argument(..., help="a study's result folder (
                                                             "analysis.alpha, else 0.05)"),
            correction: Optional[str] = typer.Option(None, help="bonferroni or holm adjusted p-values (default: "
                                                                "study.yaml analysis.correction, else bonferroni)"),
-           motion: bool = typer.Option(False, help="also export each analysed trajectory as an OpenSim .mot file")):
+           motion: bool = typer.Option(False, help="also export each analysed trajectory as an OpenSim .mot file"),
+           against: Optional[Path] = typer.Option(None, help="another run's folder of the same study: list the "
+                                                             "jobs whose optimum differs and the decisions that "
+                                                             "flip")):
     """Reduce a study's results to tables, statistics and figures in STUDY_DIR/report/."""
+    import pandas as pd
+
     from .report.document import write_report
 
     try:
         path = write_report(study_dir, outcomes=outcome or None, correlation=correlate, alpha=alpha,
-                            motion=motion, correction=correction)
+                            motion=motion, correction=correction, other_run=against)
     except ValueError as exc:
         _fail(str(exc))
     typer.echo(f"report: {path}")
+    if against is not None:
+        jobs = pd.read_csv(path.parent / "tables" / "against_jobs.csv")
+        decisions = pd.read_csv(path.parent / "tables" / "against_decisions.csv")
+        flips = decisions[decisions["flipped"]]
+        typer.echo(f"against {against}: {len(jobs)} job(s) differ; {len(flips)} of {len(decisions)} decisions flip")
+        for r in jobs.itertuples():
+            typer.echo(f"  job {r.condition}/{r.subject}: {r.state} -> {r.state_other}, objective "
+                       f"{r.objective:.6g} -> {r.objective_other:.6g}")
+        for r in flips.itertuples():
+            where = r.outcome if r.test == "anova" else f"{r.outcome} {r.condition}"
+            typer.echo(f"  {r.test} {where}: {r.decision} -> {r.decision_other}")
 
 
 @app.command()

@@ -31,6 +31,7 @@ from gaitstudy import __version__
 
 from . import figures, tables
 from . import statistics as st
+from .against import OBJECTIVE_RTOL, Against, against
 from .mot import write_mot
 from .series import load_series, series_figure
 from .walks import WALK_FIGURES, convergence_figure, convergence_table, load_walk, walk_rows
@@ -65,23 +66,29 @@ FIGURE_TITLES = {
 
 def write_report(study_dir: str | Path, outcomes: Sequence[str] | None = None,
                  correlation: tuple[str, str] | None = None, alpha: float | None = None,
-                 motion: bool = False, correction: str | None = None) -> Path:
-    """Write ``<study_dir>/report/`` and return the path of its report.md.
+                 motion: bool = False, correction: str | None = None,
+                 other_run: str | Path | None = None) -> Path:
+    """Write ``<study_dir>/report/`` and return the path of its report.md; with ``other_run`` (another
+    run of the same study) also its comparison with that run (against.py; tables against_jobs and
+    against_decisions).
 
     outcomes: the family of tested outcomes; alpha: its family-wise level; correction: 'bonferroni' or
     'holm' (each None: study.yaml's analysis block, else tables.PRIMARY_OUTCOMES, 0.05, bonferroni);
     correlation: an (x, y) pair of columns to correlate; motion: also export .mot files.
     Raises ReportError (a ValueError naming the file) for a folder that is not a study folder, an
-    unknown outcome or correlation column; an existing report is left as it was.
+    unknown outcome or correlation column, another run of another study; an existing report is left
+    as it was.
     """
     if alpha is not None and not 0.0 < alpha < 1.0:
         raise ValueError(f"alpha must lie in (0, 1), got {alpha}")
     results = load_study(study_dir)
+    analysis = tables.select(results, outcomes, alpha, correction)
+    compared = against(results, analysis, load_study(other_run)) if other_run is not None else None
     final = results.path / "report"
     work = results.path / f".report.partial-{os.getpid()}"
     shutil.rmtree(work, ignore_errors=True)
     try:
-        _write(results, work, tables.select(results, outcomes, alpha, correction), correlation, motion)
+        _write(results, work, analysis, correlation, motion, compared)
         old = results.path / f".report.old-{os.getpid()}"
         shutil.rmtree(old, ignore_errors=True)
         if final.exists():
@@ -121,7 +128,8 @@ class _Doc:
             self.notes(figure_notes)
 
 
-def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correlation, motion: bool) -> None:
+def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correlation, motion: bool,
+           compared: Against | None) -> None:
     root.mkdir(parents=True)
     (root / "figures").mkdir()
     doc = _Doc(root)
@@ -226,6 +234,8 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     doc.table(tests.anova, "anova", tables.anova_markdown(tests))
     doc.table(tests.posthoc, "posthoc", tables.posthoc_markdown(tests))
     doc.notes(tests.notes)
+    if compared is not None:
+        _against_section(doc, compared)
 
     if correlation is not None:
         doc.add("## Correlation", "")
@@ -283,6 +293,19 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
                 doc.add(f"- {condition}: [{path.name}](motion/{path.name})")
         doc.add("")
     (root / "report.md").write_text("\n".join(doc.lines).rstrip() + "\n")
+
+
+def _against_section(doc: _Doc, compared: Against) -> None:
+    doc.add(f"## Against {compared.other}", "",
+            f"Jobs matched by condition, subject and replicate: {compared.matched}. Listed: those that succeeded "
+            f"in one run only, are missing in one, or whose objectives differ by more than {OBJECTIVE_RTOL:g} "
+            f"relative (another local optimum), with the family's outcomes of both runs; "
+            f"{len(compared.jobs)} job(s).", "")
+    doc.table(compared.jobs, "against_jobs")
+    doc.add(f"Decisions of the family recomputed on the other run with the same family, alpha and correction "
+            f"(ANOVA: significant; post-hoc: significant after a significant ANOVA): "
+            f"{len(compared.flips)} of {len(compared.decisions)} flip.", "")
+    doc.table(compared.decisions, "against_decisions")
 
 
 def _best_solutions(doc: _Doc, results: StudyResults) -> None:
