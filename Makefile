@@ -8,7 +8,8 @@ STAMP := $(VENV)/.installed
 REGRESSION_STUDIES := $(sort $(wildcard studies/regression/*.yaml))
 REGRESSION_OUT ?= results/regression
 REGRESSION_JOBS ?= 2
-# pytest-xdist workers for `make unit` (0: in this process); --durations prints where the time goes
+# pytest-xdist workers for `make unit` (0: in this process), a test module per worker (its module fixtures
+# are built once: 4 min 30 s against 4 min 57 s spread test by test); --durations prints where the time goes
 TEST_WORKERS ?= 2
 
 .PHONY: run test unit regress bench clean
@@ -26,7 +27,7 @@ run: $(STAMP)
 test: unit regress
 
 unit: $(STAMP)
-	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --durations=15
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadscope --durations=15
 
 regress: $(STAMP)
 	rm -rf $(REGRESSION_OUT) && mkdir -p $(REGRESSION_OUT)
