@@ -86,8 +86,9 @@ def differing_jobs(run: StudyResults, other: StudyResults, outcomes: list[str],
     return pd.DataFrame(rows, columns=columns), matched
 
 
-def _decisions(tests: tables.Tests) -> dict:
-    """{(test, outcome, condition): (decision, adjusted p)} of one run."""
+def decisions_of(tests: tables.Tests) -> dict:
+    """{(test, outcome, condition): (decision or None where not tested, adjusted p)} of one run's
+    tests ('anova' with condition '', 'posthoc')."""
     out = {}
     for r in tests.anova.itertuples():
         out[("anova", r.outcome, "")] = (bool(r.significant) if np.isfinite(r.p_adjusted) else None, r.p_adjusted)
@@ -99,7 +100,7 @@ def _decisions(tests: tables.Tests) -> dict:
 
 def decision_table(tests: tables.Tests, other_tests: tables.Tests) -> pd.DataFrame:
     """Every decision of either run side by side; 'n/a' where a run has no test."""
-    here, there = _decisions(tests), _decisions(other_tests)
+    here, there = decisions_of(tests), decisions_of(other_tests)
     rows = []
     for key in list(here) + [k for k in there if k not in here]:
         (d, p), (d_other, p_other) = here.get(key, (None, np.nan)), there.get(key, (None, np.nan))

@@ -32,6 +32,7 @@ from gaitstudy import __version__
 from . import figures, tables
 from . import statistics as st
 from .against import OBJECTIVE_RTOL, Against, against
+from .robustness import Robustness, robustness
 from .mot import write_mot
 from .series import load_series, series_figure
 from .walks import WALK_FIGURES, convergence_figure, convergence_table, load_walk, walk_rows
@@ -200,8 +201,12 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
             "significantly from the reference condition (post-hoc test, after a significant ANOVA, both at "
             f"adjusted p < {analysis.alpha:g}). SD to 2 significant figures, the mean to the same decimal "
             "place.", "")
-    frame, text = tables.table_iv(analysis, tests)
+    robust = robustness(results, analysis, tests)
+    frame, text = tables.table_iv(analysis, tests, robust.not_robust if robust else frozenset())
     doc.table(frame, "table_iv", text)
+    if robust is not None:
+        doc.add(f"{tables.NOT_ROBUST}: a decision that not every start of the study shares (see Robustness "
+                f"across starts): {len(robust.not_robust)} of {len(robust.decisions)}.", "")
     doc.add("## Outcomes per condition (mean ± SD)", "",
             "Every outcome with a value (the tested ones first), successful jobs of the subjects complete in "
             "every analysed condition; a single job shows its values; bold as in Table IV.", "")
@@ -234,6 +239,8 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     doc.table(tests.anova, "anova", tables.anova_markdown(tests))
     doc.table(tests.posthoc, "posthoc", tables.posthoc_markdown(tests))
     doc.notes(tests.notes)
+    if robust is not None:
+        _robustness_section(doc, robust)
     if compared is not None:
         _against_section(doc, compared)
 
@@ -293,6 +300,19 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
                 doc.add(f"- {condition}: [{path.name}](motion/{path.name})")
         doc.add("")
     (root / "report.md").write_text("\n".join(doc.lines).rstrip() + "\n")
+
+
+def _robustness_section(doc: _Doc, robust: Robustness) -> None:
+    doc.add("## Robustness across starts", "",
+            f"Every job was solved from each start ({', '.join(robust.starts)}); the tests above use the "
+            "per-job best optimum. Here the family is tested again on each start's optima (a subject whose "
+            "start failed in a condition leaves that start's tests): per decision the decision of each start, "
+            "the fraction that agrees with the best and whether all do (robust). "
+            f"{int(robust.decisions['robust'].sum())} of {len(robust.decisions)} decisions are robust.", "")
+    doc.table(robust.decisions, "robustness_decisions")
+    doc.add("Between-start spread of each job's outcome (max - min over its successful starts; median and "
+            "maximum over the analysed jobs) beside the largest post-hoc difference from the reference.", "")
+    doc.table(robust.spread, "robustness_spread")
 
 
 def _against_section(doc: _Doc, compared: Against) -> None:

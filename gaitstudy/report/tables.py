@@ -325,17 +325,27 @@ def descriptive_markdown(analysis: Analysis, posthoc: pd.DataFrame | None = None
     return markdown(_mean_sd_cells(analysis, analysis.described, posthoc))
 
 
-def table_iv(analysis: Analysis, tests: "Tests") -> tuple[pd.DataFrame, str]:
+NOT_ROBUST = "†"
+
+
+def table_iv(analysis: Analysis, tests: "Tests", not_robust: set = frozenset()) -> tuple[pd.DataFrame, str]:
     """Table IV of chapter IV for the family: (CSV frame, Markdown).
 
     Rows: the tested outcomes; per condition the 'mean ± SD' cell and '<condition> flagged'
     (post-hoc difference from the reference significant after a significant ANOVA: bold in the
-    Markdown); last the ANOVA's adjusted p.  Empty without a family or rows."""
+    Markdown); last the ANOVA's adjusted p.  ``not_robust``: {(test, outcome, condition)} of
+    decisions that some start does not share (robustness.py), marked NOT_ROBUST in the Markdown
+    (post-hoc: the cell; ANOVA: its p).  Empty without a family or rows."""
     if not analysis.outcomes or analysis.rows.empty:
         return pd.DataFrame(columns=["outcome", "unit"]), "_no tested outcomes_"
     cells = _mean_sd_cells(analysis, analysis.outcomes, tests.posthoc)
     p_adj = tests.anova.set_index("outcome")["p_adjusted"] if not tests.anova.empty else pd.Series(dtype=float)
-    shown = cells.assign(**{"ANOVA p (adjusted)": [p_adj.get(o, np.nan) for o in analysis.outcomes]})
+    shown = cells.assign(**{"ANOVA p (adjusted)": [
+        f"{_fmt(p_adj.get(o, np.nan))} {NOT_ROBUST}" if ("anova", o, "") in not_robust else p_adj.get(o, np.nan)
+        for o in analysis.outcomes]})
+    for c in analysis.conditions:
+        shown[c] = [f"{cell} {NOT_ROBUST}" if ("posthoc", o, c) in not_robust else cell
+                    for o, cell in zip(analysis.outcomes, shown[c])]
     frame = cells.copy()
     flagged = set()
     if not tests.posthoc.empty:

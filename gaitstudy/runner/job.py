@@ -1,13 +1,18 @@
 """Run one job in the current process (a worker): multi-start and retries, never an exception.
 
   multistart K > 0:  K solves from random guesses (seeds seed + k); the successful one with the lowest
-                     objective is kept.  Otherwise one solve from the guess job's trajectory (if any)
-                     or the task's own start.
+                     objective is kept.
+  starts:            one solve per named start (its options merged in; a cold one without the guess
+                     job's trajectory); one whose solve equals an earlier start's is skipped (listed
+                     in ``skipped_starts``); the successful one with the lowest objective is kept, and
+                     ``start_spread`` records max - min of the objective and of each outcome over the
+                     successful starts.
+  otherwise:         one solve from the guess job's trajectory (if any) or the task's own start.
   retry:             when no attempt succeeded, each change in turn is merged into the options and
                      solved again, until one succeeds.  A retry whose solve options equal those of
                      the start or of an earlier retry (``Task.solve_options``: a start change, say, for
                      a job warm-started from its guess job) is not solved again but listed as skipped.
-Every attempt is recorded.  An exception inside a task becomes a failed result whose status names it;
+Every attempt is recorded, with its outcomes.  An exception inside a task becomes a failed result whose status names it;
 a signal (gaitstudy.interrupt) is not a failure: the job raises Interrupted and leaves no result.
 The trajectory travels back as bytes, so workers need no shared file system (dask clusters).
 """
@@ -60,7 +65,34 @@ def _failed(status: str, start: float) -> JobResult:
 def _record(label: str, result: JobResult) -> dict:
     return {"label": label, "status": result.status, "success": result.success,
             "objective": result.objective, "iterations": result.iterations,
-            "wall_time_s": result.wall_time_s, "detail": result.attempts}
+            "wall_time_s": result.wall_time_s, "outcomes": result.outcomes, "detail": result.attempts}
+
+
+def _start_plan(spec: dict, guess_path: Optional[Path]) -> tuple[list, list]:
+    """(attempts to solve, skipped starts) of a job with ``starts``; see the module docstring."""
+    task, plan, skipped, solved = task_module(spec["task"]), [], [], {}
+    for start in spec["starts"]:
+        options = merge(spec["options"], start["options"])
+        guess = None if start["cold"] else guess_path
+        key = (guess is not None, task.solve_options(options, guess is not None))
+        same = next((name for name, k in solved.items() if k == key), None)
+        if same is not None:
+            skipped.append({"label": start["name"], "same_as": same})
+            continue
+        solved[start["name"]] = key
+        plan.append((start["name"], options, spec["seed"], guess, False))
+    return plan, skipped
+
+
+def start_spread(attempts: list[tuple[str, JobResult]]) -> dict:
+    """max - min of the objective and of each numeric outcome over the successful attempts."""
+    ok = [r for _, r in attempts if r.success]
+    values: dict = {"objective": [r.objective for r in ok]}
+    for r in ok:
+        for name, value in r.outcomes.items():
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+                values.setdefault(name, []).append(value)
+    return {name: max(v) - min(v) for name, v in values.items() if len(v) == len(ok) and v}
 
 
 def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
@@ -73,14 +105,19 @@ def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
         if guess is not None:
             guess_path = Path(tmp) / "guess.npz"
             guess_path.write_bytes(guess)
+        skipped_starts = []
         if spec["multistart"] > 0:
             plan = [(f"random start {k}", options, (seed + k) % 2**32, None, True)
                     for k in range(spec["multistart"])]
+        elif spec.get("starts"):
+            plan, skipped_starts = _start_plan(spec, guess_path)
         else:
             plan = [("start", options, seed, guess_path, False)]
         results = [(label, _attempt(spec, opts, s, g, r)) for label, opts, s, g, r in plan]
         task, from_guess = task_module(spec["task"]), guess is not None
-        solved = {} if spec["multistart"] > 0 else {"start": task.solve_options(options, from_guess)}
+        solved = {} if spec["multistart"] > 0 or spec.get("starts") else \
+            {"start": task.solve_options(options, from_guess)}
+        starts = len(results)
         skipped = []
         for k, change in enumerate(spec["retry"]):
             if any(r.success for _, r in results):
@@ -110,6 +147,8 @@ def run_job(spec: dict, guess: Optional[bytes]) -> tuple[dict, Optional[bytes]]:
         "terms": best.terms, "weights": best.weights, "outcomes": best.outcomes, "solver": best.solver,
         "attempts": [_record(label, r) for label, r in results], "chosen_attempt": chosen,
         "skipped_retries": skipped,
+        **({"skipped_starts": skipped_starts, "start_spread": start_spread(results[:starts])}
+           if spec.get("starts") else {}),
         "versions": versions(),
     }
     return summary, trajectory

@@ -50,27 +50,32 @@ def check_options(path: Path, study: Study, task: Task, jobs: list[Job]) -> None
     naming the line the first bad value came from."""
     checked: set = set()
     variants = [(job, None, job.spec["options"]) for job in jobs]
-    variants += [(job, k, merge(job.spec["options"], change)) for k, change in enumerate(study.retry)
+    variants += [(job, ("retry", k), merge(job.spec["options"], change)) for k, change in enumerate(study.retry)
                  for job in jobs]
-    for job, retry, options in variants:
+    variants += [(job, ("starts", k, "options"), merge(job.spec["options"], start.options))
+                 for k, start in enumerate(study.starts) for job in jobs]
+    for job, variant, options in variants:
         key = canonical_json(options)
         if key in checked:
             continue
         try:
             task.validate(options, job.spec["subject"])
         except OptionsError as exc:
-            raise StudyError("\n".join(_located(path, study, job, retry, loc, msg)
+            raise StudyError("\n".join(_located(path, study, job, variant, loc, msg)
                                        for loc, msg in exc.issues)) from None
         except TaskError as exc:  # a subject the task does not take
             raise StudyError(f"{path}:{line_of(yaml_line_map(path), ('subjects',))}: {exc}") from None
         checked.add(key)
 
 
-def _located(path: Path, study: Study, job: Job, retry: Optional[int], loc: tuple, message: str) -> str:
+def _located(path: Path, study: Study, job: Job, variant: Optional[tuple], loc: tuple, message: str) -> str:
+    """The message located at the line that set the bad value; ``variant``: the path of the retry
+    (('retry', k)) or start (('starts', k, 'options')) whose change was merged in, or None."""
     lines = yaml_line_map(path)
-    where = f"condition {job.condition}" + ("" if retry is None else f", with retry[{retry}]")
-    if retry is not None:
-        return f"{path}:{line_of(lines, ('retry', retry) + loc)}: {dotted(loc)}: {message} ({where})"
+    if variant is not None:
+        where = f"condition {job.condition}, with {variant[0]}[{variant[1]}]"
+        return f"{path}:{line_of(lines, variant + loc)}: {dotted(loc)}: {message} ({where})"
+    where = f"condition {job.condition}"
     origin = _origin(study, job, loc)
     if origin is None and loc and (preset := _preset(path, study, job, loc)) is not None:
         origin, source = preset

@@ -268,6 +268,8 @@ def expand(study: Study, study_dir: Path = Path(".")) -> list[Job]:
                 }
                 if replicate is not None:
                     spec["replicate"] = replicate
+                if study.starts:
+                    spec["starts"] = [start.model_dump() for start in study.starts]
                 spec["seed"] = int(digest(spec)[:8], 16)
                 ids.append(digest(spec)[:12])
                 jobs.append(Job(ids[-1], spec))

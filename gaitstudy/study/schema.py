@@ -25,6 +25,9 @@
   zip: [[weight_effort, speed]]     # factors combined element-wise (equal lengths)
   reference: ABLE                   # reference condition of the post-hoc tests
   multistart: {count: 3}            # K random initial guesses per job; the best success is kept
+  starts:                           # or named starts, each solved for every job; the best success is
+    - {name: warm}                  # kept, every start's objective and outcomes are recorded
+    - {name: winter, cold: true, options: {start: {guess: winter, speeds: []}}}
   replicates: 25                    # K jobs per subject x condition differing only in their seed, each
                                     # stored and reported (1 <= K <= MAX_REPLICATES = 1,000; default 1)
   retry: [{start: {guess: winter}}] # option changes tried in turn after a failed solve
@@ -37,6 +40,13 @@
 ``replicates: K`` (K > 1) puts ``replicate: 1..K`` into every job's spec, so the replicates of a cell
 have different ids and seeds; a replicate's guess is the same replicate of the guess condition.  With
 K = 1 the spec has no ``replicate`` key and the ids are those of a study without the field.
+
+``starts`` (at most MAX_STARTS, not with ``multistart``): each entry's ``options`` are merged into
+the job's options; ``cold: true`` ignores the guess job's trajectory (the job then starts as if it
+had no guess job).  A start whose solve equals an earlier start's (the same solve options: for a job
+without a guess job, a cold start is its warm one) is listed as skipped instead of solved again.
+The list goes into every job's spec, so the job ids change with it; without it they are those of a
+study without the field.  The report tests the family under every start (its robustness section).
 
 ``analysis.outcomes`` names outcome columns of summary.csv (identifiers, each once; checked against
 the results by the report, which reads the copy in the results folder's study.yaml); without it the
@@ -89,6 +99,7 @@ MAX_VALUES = 10_000
 MAX_JOBS = 100_000
 MAX_SUBJECTS = 10_000
 MAX_REPLICATES = 1_000
+MAX_STARTS = 20
 #: The BMIs (kg/m^2) of the bodies a drawn subject may have (subjects.MASS_KG, subjects.HEIGHT_M).
 BMI_KG_PER_M2 = (MASS_KG[0] / HEIGHT_M[1] ** 2, MASS_KG[1] / HEIGHT_M[0] ** 2)
 #: summary.csv columns beside the factor columns (docs/results-format.md), so no factor may take them.
@@ -267,6 +278,15 @@ class MultiStart(Strict):
     count: int = Field(0, ge=0, le=1000)
 
 
+class Start(Strict):
+    """A named start of ``starts``: option changes merged into the job's options; ``cold``: ignore
+    the guess job's trajectory."""
+
+    name: str = Field(pattern=NAME_PATTERN, max_length=80)
+    options: dict[str, Any] = {}
+    cold: bool = False
+
+
 class AnalysisPlan(Strict):
     """The statistics of ``gaitstudy report``: the family of tested outcomes, its level and correction."""
 
@@ -294,6 +314,7 @@ class Study(Strict):
     zip: list[list[str]] = []
     reference: Optional[str] = None
     multistart: MultiStart = MultiStart()
+    starts: list[Start] = Field([], max_length=MAX_STARTS)
     replicates: int = Field(1, ge=1, le=MAX_REPLICATES)
     retry: list[dict[str, Any]] = Field([], max_length=10)
     on_guess_failure: Literal["fallback", "skip"] = "fallback"
@@ -348,6 +369,7 @@ class Study(Strict):
         self._check_factors()
         self._check_zip()
         self._check_analysis()
+        self._check_starts()
         self.count_jobs()
         from .expand import conditions, subjects_of
         subjects_of(self)
@@ -377,6 +399,15 @@ class Study(Strict):
                         raise self.error(("factors", i, "within", other, k),
                                          f"factor {factor.name!r}: 'within' levels [{level!r}] are not levels of {other!r}")
             seen[factor.name] = i
+
+    def _check_starts(self) -> None:
+        seen: dict = {}
+        for i, start in enumerate(self.starts):
+            if start.name in seen:
+                raise self.error(("starts", i, "name"), f"start name {start.name!r} is also starts.{seen[start.name]}")
+            seen[start.name] = i
+        if self.starts and self.multistart.count:
+            raise self.error(("starts",), "give either 'starts' or 'multistart', not both")
 
     def _check_analysis(self) -> None:
         seen: dict = {}
