@@ -12,8 +12,9 @@
                      solved again, until one succeeds.  A retry whose solve options equal those of
                      the start or of an earlier retry (``Task.solve_options``: a start change, say, for
                      a job warm-started from its guess job) is not solved again but listed as skipped.
-Every attempt is recorded, with its outcomes.  An exception inside a task becomes a failed result whose status names it;
-a signal (gaitstudy.interrupt) is not a failure: the job raises Interrupted and leaves no result.
+Every attempt is recorded, with its outcomes.  An exception inside a task becomes a failed result
+whose status names it; a signal (gaitstudy.interrupt) is not a failure: the job raises Interrupted and
+leaves no result.
 The trajectory travels back as bytes, so workers need no shared file system (dask clusters).
 """
 
