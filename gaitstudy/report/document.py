@@ -6,7 +6,9 @@
                           posthoc, correlation, pareto, solver_status, solver_statistics, solver_versions,
                           termination (status x condition), replicates (with replicates); gait with
                           replicates: best_metabolic (Table IX analogue), muscle_use; noisy_gait over
-                          several numbers of intervals: cycle_convergence (figure 45 analogue)
+                          several numbers of intervals: cycle_convergence (figure 45 analogue); a study
+                          with ``starts``: robustness_decisions, robustness_spread (robustness.py); with
+                          another run to compare (``other_run``): against_jobs, against_decisions
   report/figures/*.png    gait: joint_angles, joint_moments, grf, muscle_forces, joint_contact_forces,
                           stick_figure, figure18; noisy_gait: foot_clearance, walk_curves,
                           thigh_excitations, cycle_convergence (walks.py); other tasks:
