@@ -76,14 +76,26 @@ def blocked():
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
-def unblock() -> None:
-    """Unblock SIGINT and SIGTERM in a process started within :func:`blocked`, after :func:`install`:
-    a signal that arrived during its start is recorded (the next :func:`check` raises), not raised here."""
+def start_worker() -> None:
+    """A worker process started within :func:`blocked`: handle SIGINT and SIGTERM (:func:`install`),
+    outside :func:`raising` only recording them (a Ctrl-C while the worker waits for a job must not
+    raise inside its executor's loop), then unblock them; a signal that arrived during the start is
+    recorded, and the next job raises it."""
+    install()
     _state.deferring += 1
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)  # runs the handler of a pending signal
+
+
+@contextmanager
+def raising():
+    """A worker's job: a signal raises Interrupted at once (aborting a solve), one recorded while the
+    worker waited raises at the block's start."""
+    saved, _state.deferring = _state.deferring, 0
     try:
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)  # runs the handler of a pending signal
+        check()
+        yield
     finally:
-        _state.deferring -= 1
+        _state.deferring = saved
 
 
 @contextmanager

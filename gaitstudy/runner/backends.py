@@ -13,7 +13,9 @@ worker whose start-up data was half written dies with a traceback (the signal is
 Workers (and loky's manager thread, which restarts them) are started with both signals blocked, so a
 Ctrl-C during a worker's start-up (its imports, before its handler exists) is held until the worker
 handles it, instead of printing a KeyboardInterrupt traceback from the worker (seen in 5 of 12 runs
-of ``--jobs 2`` interrupted within 0.6 s of their start).
+of ``--jobs 2`` interrupted within 0.6 s of their start); a worker waiting for its next job only
+records a signal (raising there printed the same traceback from loky's worker loop) and raises it when
+a job starts.
 Dask workers solve in threads, which signals cannot reach: cancelling releases the run's futures, and
 a solve already running on the cluster finishes there unseen.
 """
@@ -54,9 +56,14 @@ def _start_worker() -> None:
     built NLPs grow (loky's memory check runs only where psutil imports; this turns it off)."""
     from joblib.externals.loky import process_executor
 
-    interrupt.install()
-    interrupt.unblock()
+    interrupt.start_worker()
     process_executor._USE_PSUTIL = False
+
+
+def _in_worker(fn, *args):
+    """``fn(*args)`` in a local worker, where signals raise only during a job (interrupt.raising)."""
+    with interrupt.raising():
+        return fn(*args)
 
 
 def _starting_workers():
@@ -90,7 +97,7 @@ class LocalBackend:
     def submit(self, fn, *args):
         with interrupt.deferred(), _starting_workers():
             self.executor = self._executor()
-            return self.executor.submit(fn, *args)
+            return self.executor.submit(_in_worker, fn, *args)
 
     def wait_one(self, futures):
         done, _ = cf.wait(list(futures), return_when=cf.FIRST_COMPLETED)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
@@ -87,4 +89,26 @@ def test_ctrl_c_while_workers_start_prints_no_traceback(tmp_path, delay_s):
     assert run.wait(120) == 130
     assert "interrupted by SIGINT" in run.output() and "Traceback" not in run.output(), run.output()
     assert wait_group_gone(run) == [], "worker processes outlived the run"
+
+
+WORKER = """
+import os, signal
+from gaitstudy import interrupt
+interrupt.start_worker()
+os.kill(os.getpid(), signal.SIGINT)          # between jobs (loky's loop): recorded, not raised
+print("recorded", interrupt.received())
+try:
+    with interrupt.raising():                # the next job raises it at once
+        print("job ran")
+except interrupt.Interrupted as exc:
+    print("next job:", exc)
+"""
+
+
+def test_a_worker_between_jobs_records_a_signal_and_its_next_job_raises_it():
+    """A Ctrl-C that reaches a local worker outside a job (after one, in loky's loop: its gc.collect
+    ran the handler, which raised there with a traceback in about 1 of 10 interrupted --jobs 2 runs)."""
+    done = subprocess.run([sys.executable, "-c", WORKER], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    assert done.stdout.splitlines() == ["recorded 2", "next job: interrupted by SIGINT"]
 
