@@ -7,6 +7,7 @@
   figures.py     gait-cycle figures, stick figures, Pareto front (matplotlib Agg, PNG)
   mot.py         OpenSim .mot export of a trajectory
   against.py     two runs of one study compared: jobs in another optimum, decisions that flip
+  robustness.py  the family's decisions under each start of a study with starts
   document.py    write_report(study_dir, ...) -> report/report.md
 
 Nothing here imports gaitstudy.model, .ocp, .outcomes or .tasks: the report reads result files.
