@@ -140,8 +140,8 @@ class Subjects(Strict):
     """Virtual subjects drawn from distributions (chapter IV), or listed explicitly (then the muscle
     factors are 1 unless muscle_sd is given)."""
 
-    count: Optional[int] = Field(None, ge=1, le=MAX_SUBJECTS)
-    seed: int = Field(0, ge=0, lt=2 ** 32)
+    count: Optional[int] = Field(None, ge=1, le=MAX_SUBJECTS, strict=True)
+    seed: int = Field(0, ge=0, lt=2 ** 32, strict=True)
     mass_kg: MassDistribution = MassDistribution(mean=75.0, sd=10.0)
     bmi_kg_per_m2: BmiDistribution = BmiDistribution(mean=23.0, sd=2.7)
     muscle_sd: Optional[float] = Field(None, ge=0, lt=0.5)
@@ -172,7 +172,7 @@ class Level(Strict):
 class Range(Strict):
     start: float
     stop: float
-    num: int = Field(ge=1, le=MAX_VALUES)
+    num: int = Field(ge=1, le=MAX_VALUES, strict=True)
     spacing: Literal["linear", "log"] = "linear"
 
     @model_validator(mode="after")
@@ -275,7 +275,7 @@ class Factor(Strict):
 
 
 class MultiStart(Strict):
-    count: int = Field(0, ge=0, le=1000)
+    count: int = Field(0, ge=0, le=1000, strict=True)
 
 
 class Start(Strict):
@@ -315,7 +315,7 @@ class Study(Strict):
     reference: Optional[str] = None
     multistart: MultiStart = MultiStart()
     starts: list[Start] = Field([], max_length=MAX_STARTS)
-    replicates: int = Field(1, ge=1, le=MAX_REPLICATES)
+    replicates: int = Field(1, ge=1, le=MAX_REPLICATES, strict=True)
     retry: list[dict[str, Any]] = Field([], max_length=10)
     on_guess_failure: Literal["fallback", "skip"] = "fallback"
     analysis: Optional[AnalysisPlan] = None

@@ -207,6 +207,16 @@ def test_subject_seeds_are_those_numpy_takes(seed, code, tmp_path):
     assert code == 0 or f"{path}:3: subjects.seed: Input should be" in result.output
 
 
+@pytest.mark.parametrize("change, field", [("seed: true", "subjects.seed"), ('seed: "7"', "subjects.seed"),
+                                           ("count: 2.0", "subjects.count"), ("count: true", "subjects.count")])
+def test_integer_fields_take_integers_only(change, field, tmp_path):
+    """Booleans, strings and floats are not converted into a seed or a count (as in the task options)."""
+    path = tmp_path / "study.yaml"
+    path.write_text(NEGATIVE_SEED.replace("count: 2, seed: -1", change))
+    result = validate(path)
+    assert result.exit_code == 2 and f"{path}:3: {field}: Input should be a valid integer" in result.output
+
+
 @pytest.mark.parametrize("text", [".nan", ".NaN", ".inf", "-.inf", "1e400", "-1.0e+400"])
 def test_the_loader_refuses_nan_and_infinity(text, tmp_path):
     path = tmp_path / "study.yaml"
