@@ -23,6 +23,7 @@ a solve already running on the cluster finishes there unseen.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import threading
 from typing import Optional
 
 from .. import interrupt
@@ -105,7 +106,24 @@ class LocalBackend:
 
     def close(self, cancel: bool = False) -> None:
         if cancel:
-            self.executor.shutdown(wait=True, kill_workers=True)
+            previous = threading.excepthook
+            threading.excepthook = _quiet_manager_key_error(previous)
+            try:
+                self.executor.shutdown(wait=True, kill_workers=True)
+            finally:
+                threading.excepthook = previous
+
+
+def _quiet_manager_key_error(previous):
+    """A threading.excepthook for ``shutdown(kill_workers=True)``: loky's manager thread drops every
+    pending work item, then may still look one up by an id left in its queue and die with a KeyError
+    (seen once in about 30 interrupted --jobs 2 runs of the parallel suite, 'Exception in thread
+    ExecutorManagerThread'); the pool is being killed, so that one error is not shown, any other is."""
+    def hook(args):
+        if not (args.exc_type is KeyError and args.thread is not None
+                and args.thread.name == "ExecutorManagerThread"):
+            previous(args)
+    return hook
 
 
 class DaskBackend:

@@ -53,3 +53,29 @@ def test_a_signal_while_the_local_backend_starts_is_raised_after_it(monkeypatch)
         else:
             raise AssertionError("the signal was not raised")
     assert made == [2]
+
+
+def test_only_the_manager_threads_key_error_is_quiet_while_the_pool_is_killed():
+    """loky's manager thread may die with a KeyError in shutdown(kill_workers=True) (a race in loky);
+    that one is not shown, every other thread exception still is."""
+    import threading
+
+    from gaitstudy.runner.backends import _quiet_manager_key_error
+
+    shown = []
+    hook = _quiet_manager_key_error(lambda args: shown.append((args.thread.name, args.exc_type)))
+
+    def fail(exc):
+        raise exc
+
+    previous = threading.excepthook
+    threading.excepthook = hook
+    try:
+        for name, exc in [("ExecutorManagerThread", KeyError(3)), ("ExecutorManagerThread", ValueError()),
+                          ("QueueFeederThread", KeyError(1))]:
+            thread = threading.Thread(target=fail, args=(exc,), name=name)
+            thread.start()
+            thread.join()
+    finally:
+        threading.excepthook = previous
+    assert shown == [("ExecutorManagerThread", ValueError), ("QueueFeederThread", KeyError)]
