@@ -58,7 +58,7 @@ class Family:
 
     def allowed(self, baseline: float) -> float:
         """The largest accepted |now - baseline| for this baseline value (value's unit)."""
-        return self.abs + self.rel * abs(baseline)
+        return Margin(self.rel, self.abs).of(baseline)
 
 
 @dataclass(frozen=True)

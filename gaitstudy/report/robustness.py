@@ -67,12 +67,20 @@ def start_values(summary: dict, start: str, outcomes: list[str]) -> dict | None:
     return {o: attempt.get("outcomes", {}).get(o, np.nan) for o in outcomes}
 
 
-def _rows_of_start(results: StudyResults, analysis: tables.Analysis, start: str) -> pd.DataFrame:
+def _start_tables(results: StudyResults, analysis: tables.Analysis, starts: list[str]) -> dict:
+    """{start: the family's outcomes of that start's optimum per analysed row (NaN: it failed)}."""
+    out = {}
+    for start in starts:
+        values = [start_values(results.summaries.get(job_id, {}), start, analysis.outcomes)
+                  for job_id in analysis.rows["job_id"]]
+        out[start] = pd.DataFrame([v or dict.fromkeys(analysis.outcomes, np.nan) for v in values],
+                                  index=analysis.rows.index, columns=analysis.outcomes, dtype=float)
+    return out
+
+
+def _rows_of_start(analysis: tables.Analysis, values: pd.DataFrame) -> pd.DataFrame:
     rows = analysis.rows.copy()
-    for i, job_id in enumerate(rows["job_id"]):
-        values = start_values(results.summaries.get(job_id, {}), start, analysis.outcomes)
-        for outcome in analysis.outcomes:
-            rows.loc[rows.index[i], outcome] = np.nan if values is None else values[outcome]
+    rows[analysis.outcomes] = values
     rows, _ = st.complete_subjects(rows, analysis.outcomes, "subject", "condition", analysis.conditions)
     return rows
 
@@ -84,7 +92,8 @@ def robustness(results: StudyResults, analysis: tables.Analysis, tests: tables.T
     if not starts or tests.anova.empty:
         return None
     best = decisions_of(tests)
-    per_start = {s: decisions_of(tables.hypothesis_tests(replace(analysis, rows=_rows_of_start(results, analysis, s))))
+    values = _start_tables(results, analysis, starts)
+    per_start = {s: decisions_of(tables.hypothesis_tests(replace(analysis, rows=_rows_of_start(analysis, values[s]))))
                  for s in starts}
     rows = []
     for key, (decision, _) in best.items():
@@ -97,22 +106,17 @@ def robustness(results: StudyResults, analysis: tables.Analysis, tests: tables.T
         row.update(agreement=float(np.mean(agree)), robust=all(agree))
         rows.append(row)
     decisions = pd.DataFrame(rows, columns=DECISION_COLUMNS[:4] + starts + DECISION_COLUMNS[4:])
-    return Robustness(starts, decisions, _spread(results, analysis, tests, starts))
+    return Robustness(starts, decisions, _spread(analysis, tests, values))
 
 
-def _spread(results: StudyResults, analysis: tables.Analysis, tests: tables.Tests, starts: list[str]) -> pd.DataFrame:
+def _spread(analysis: tables.Analysis, tests: tables.Tests, values: dict) -> pd.DataFrame:
     out = []
     for outcome in analysis.outcomes:
-        spreads = []
-        for job_id in analysis.rows["job_id"]:
-            values = [v[outcome] for s in starts
-                      if (v := start_values(results.summaries.get(job_id, {}), s, [outcome])) is not None
-                      and np.isfinite(v[outcome])]
-            if values:
-                spreads.append(max(values) - min(values))
+        per_job = pd.concat([v[outcome] for v in values.values()], axis=1)
+        spreads = (per_job.max(axis=1) - per_job.min(axis=1))[per_job.notna().any(axis=1)].to_numpy()
         diffs = tests.posthoc.loc[tests.posthoc["outcome"] == outcome, "mean_diff"].abs()
         out.append({"outcome": outcome, "unit": tables.outcome_unit(outcome), "jobs": len(spreads),
-                    "start_spread_median": float(np.median(spreads)) if spreads else np.nan,
-                    "start_spread_max": float(np.max(spreads)) if spreads else np.nan,
+                    "start_spread_median": float(np.median(spreads)) if len(spreads) else np.nan,
+                    "start_spread_max": float(np.max(spreads)) if len(spreads) else np.nan,
                     "largest_difference": float(diffs.max()) if len(diffs) else np.nan})
     return pd.DataFrame(out, columns=SPREAD_COLUMNS)

@@ -22,16 +22,18 @@ def stored() -> list[dict]:
     return [read_baseline(path) for path in sorted(BASELINES.glob("*.json"))]
 
 
-def values_of(family) -> list[tuple[dict, str, str]]:
-    """(baseline, job id, value name) of every finite stored value of ``family``."""
-    out = []
-    for base in stored():
-        for job_id, job in base["jobs"].items():
-            for name, value in job["values"].items():
-                value = as_float(value)
-                if TOLERANCES.family(name) is family and isinstance(value, float) and math.isfinite(value):
-                    out.append((base, job_id, name))
-    return out
+def family_values(base: dict, family):
+    """(job's values, name, value) of every finite value of ``family`` in a baseline."""
+    for job in base["jobs"].values():
+        for name, value in job["values"].items():
+            x = as_float(value)
+            if TOLERANCES.family(name) is family and isinstance(x, float) and math.isfinite(x):
+                yield job["values"], name, x
+
+
+def values_of(family) -> list[tuple[str, float]]:
+    """(name, value) of every finite stored value of ``family``."""
+    return [(name, x) for base in stored() for _, name, x in family_values(base, family)]
 
 
 def moved(family, margin, sign: float) -> list:
@@ -39,11 +41,8 @@ def moved(family, margin, sign: float) -> list:
     rows = []
     for base in stored():
         now = copy.deepcopy(base)
-        for job in now["jobs"].values():
-            for name, value in job["values"].items():
-                x = as_float(value)
-                if TOLERANCES.family(name) is family and isinstance(x, float) and math.isfinite(x):
-                    job["values"][name] = x + sign * margin.of(x)
+        for values, name, x in list(family_values(now, family)):
+            values[name] = x + sign * margin.of(x)
         comparison = compare(base, now, TOLERANCES)
         assert not comparison.problems
         rows += [r for r in comparison.rows if r.family == family.name]
