@@ -25,7 +25,7 @@ import numpy as np
 import opensim as osim
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_MODEL = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+DEFAULT_MODEL = Path(__file__).resolve().parents[2] / "gaitstudy" / "data" / "models" / "FullBodyModel_Hamner2010_v2_0.osim"
 DEFAULT_OUT = REPO_ROOT / "tests" / "model" / "osim" / "fixtures" / "hamner_opensim.npz"
 
 ROTATIONAL, TRANSLATIONAL = 1, 2  # Coordinate::MotionType values

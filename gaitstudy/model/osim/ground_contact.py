@@ -20,7 +20,7 @@ keep the ground from loading the heel. The four hindfoot points are therefore fi
 (two under the heel, two under the first and fifth metatarsal heads), the other four on ``toes``.
 
 Placement: the lowest points of the bone meshes of the model's feet (foot.vtp and bofoot.vtp of
-OpenSim's model geometry, which /work/shared does not hold) lie at y = -0.010 m (calcaneus),
+OpenSim's model geometry, not shipped here) lie at y = -0.010 m (calcaneus),
 -0.005 m (metatarsal heads) and -0.012 m (phalanges) in the calcn frame; the heel marker sits 1 cm behind the calcaneus, i.e. about 1 cm of soft
 tissue. All points lie on one sole plane 1 cm below the calcaneus, y = -0.020 m in the calcn
 frame; the toes frame's origin is 0.002 m below the calcn origin (mtp joint offset), so toe points

@@ -11,8 +11,9 @@ import pytest
 from gaitstudy.model.osim import ground_contact as gc
 from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim import reader
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+HAMNER = Path(HAMNER_PATH)
 BW = 750.0
 K = 100.0 * BW
 

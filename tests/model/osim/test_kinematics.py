@@ -12,8 +12,9 @@ from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim.elements import (Body, Constant, Coordinate, Frame, Joint, LinearFunction, Marker,
                                            OsimModel, SimmSpline, Source, TransformAxis)
 from gaitstudy.model.osim.functions import evaluate
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+HAMNER = Path(HAMNER_PATH)
 FIXTURE = Path(__file__).parent / "fixtures" / "hamner_opensim.npz"
 SRC = Source("test", 1)
 UNIT = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))

@@ -10,8 +10,9 @@ import pytest
 
 from gaitstudy.model.osim import passive_moments as pmom
 from gaitstudy.model.osim import reader
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+HAMNER = Path(HAMNER_PATH)
 E = math.radians(2.0)
 
 

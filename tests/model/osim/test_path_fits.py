@@ -13,8 +13,9 @@ from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim import path_fits as pf
 from gaitstudy.model.osim import paths
 from gaitstudy.model.osim.reader import read_osim
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+HAMNER = Path(HAMNER_PATH)
 FIXTURE = Path(__file__).parent / "fixtures" / "hamner_opensim.npz"
 
 pytestmark = pytest.mark.skipif(not HAMNER.is_file() or not FIXTURE.is_file(),

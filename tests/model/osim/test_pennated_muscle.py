@@ -10,8 +10,9 @@ import pytest
 
 from gaitstudy.model.osim import pennated_muscle as pm
 from gaitstudy.model.osim import reader
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
+HAMNER = Path(HAMNER_PATH)
 
 FISO, LOPT, PHI, SLACK, VMAX, W = 1000.0, 0.1, 0.3, 0.2, 10.0, 0.7
 K1 = 0.0022

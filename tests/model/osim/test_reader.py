@@ -11,9 +11,10 @@ from gaitstudy.model.osim.elements import (
     ConditionalPathPoint, LinearFunction, MovingPathPoint, PathPoint, SimmSpline,
 )
 from gaitstudy.model.osim.reader import OsimFileError, read_osim
+from gaitstudy.model.osim.gait3d import HAMNER_PATH
 
-HAMNER = Path("/work/shared/models/hamner2010/FullBodyModel_Hamner2010_v2_0.osim")
-GAIT2392 = Path("/work/shared/models/gait2392_walk/subject01.osim")
+HAMNER = Path(HAMNER_PATH)
+GAIT2392 = Path(__file__).parent / "fixtures" / "gait2392_subject01.osim"
 
 pytestmark = pytest.mark.skipif(not HAMNER.exists(), reason="shared Hamner model not present")
 
