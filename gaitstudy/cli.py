@@ -26,12 +26,119 @@ def _fail(message: str, code: int = 2):
     raise typer.Exit(code)
 
 
+#: `stand --model gait3d --alignment NAME=VALUE`: name -> (Gait3D block, unit, factor to rad or m, limit)
+_ALIGNMENT_OPTIONS = {"flexion": ("alignment_flexion", "deg", math.pi / 180.0, 20.0),
+                      "abduction": ("alignment_abduction", "deg", math.pi / 180.0, 20.0),
+                      "rotation": ("alignment_rotation", "deg", math.pi / 180.0, 20.0),
+                      "anterior": ("alignment_ap", "mm", 1e-3, 30.0),
+                      "lateral": ("alignment_ml", "mm", 1e-3, 30.0)}
+_MASS_KG, _BMI, _HEIGHT_M = (20.0, 250.0), (10.0, 60.0), (0.5, 3.0)
+
+
+def _parse_alignment(items: list[str]) -> dict[str, float]:
+    """['abduction=10', ...] -> Gait3D alignment blocks (rad, m); bad input exits 2 naming --alignment."""
+    out = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip().lower()
+        if not sep or name not in _ALIGNMENT_OPTIONS:
+            _fail(f"--alignment {item!r}: expected NAME=VALUE with NAME one of "
+                  f"{', '.join(f'{n} ({v[1]})' for n, v in _ALIGNMENT_OPTIONS.items())}")
+        block, unit, factor, limit = _ALIGNMENT_OPTIONS[name]
+        try:
+            value = float(text)
+        except ValueError:
+            _fail(f"--alignment {item!r}: {text!r} is not a number ({name} in {unit})")
+        if not (math.isfinite(value) and abs(value) <= limit):
+            _fail(f"--alignment {item!r}: {name} must lie within +-{limit:g} {unit}")
+        if block in out:
+            _fail(f"--alignment {item!r}: {name} given twice")
+        out[block] = value * factor
+    return out
+
+
+def _stand_gait3d(mass: Optional[float], bmi: Optional[float], height: Optional[float],
+                  prosthesis: Optional[str], alignment: list[str], max_iter: int) -> None:
+    """`stand --model gait3d`: static standing of the chapter IV 3D model (model.osim.standing)."""
+    if prosthesis not in (None, "right", "left"):
+        _fail(f"--prosthesis {prosthesis!r}: expected 'right' or 'left' (or none: able-bodied)")
+    if alignment and prosthesis is None:
+        _fail("--alignment needs --prosthesis right|left (the able-bodied model has no knee alignment)")
+    if bmi is not None and height is not None:
+        _fail("--height and --bmi: give one of them (height = sqrt(mass / BMI))")
+    if max_iter < 1:
+        _fail(f"--max-iter {max_iter}: must be at least 1")
+    blocks = _parse_alignment(alignment)
+    from .model.osim.gait3d import Gait3D
+    from .model.osim.standing import solve_standing
+
+    model = Gait3D(prosthesis[0] if prosthesis else None)
+    mass = model.model_mass_kg if mass is None else mass
+    if not (math.isfinite(mass) and _MASS_KG[0] <= mass <= _MASS_KG[1]):
+        _fail(f"--mass {mass:g}: must lie within {_MASS_KG[0]:g}..{_MASS_KG[1]:g} kg")
+    if height is not None:
+        if not (math.isfinite(height) and _HEIGHT_M[0] < height < _HEIGHT_M[1]):
+            _fail(f"--height {height:g}: must lie within {_HEIGHT_M[0]:g}..{_HEIGHT_M[1]:g} m")
+        bmi = mass / height ** 2
+    if bmi is None:
+        bmi = mass / model.reference_height_m ** 2
+    if not (math.isfinite(bmi) and _BMI[0] <= bmi <= _BMI[1]):
+        _fail(f"--bmi {bmi:g}: must lie within {_BMI[0]:g}..{_BMI[1]:g} kg/m^2")
+    body_height = math.sqrt(mass / bmi)
+    if not _HEIGHT_M[0] < body_height < _HEIGHT_M[1]:
+        _fail(f"--bmi {bmi:g}: gives a height of {body_height:.3g} m (sqrt(mass / BMI)), outside "
+              f"{_HEIGHT_M[0]:g}..{_HEIGHT_M[1]:g} m")
+    p = model.subject_parameters(mass, bmi, alignment=blocks)
+    sol = solve_standing(model, p, max_iter=max_iter)
+    deg = sol.posture_deg()
+    shown = ", ".join(f"{n} {v:+g} {_ALIGNMENT_OPTIONS[n][1]}" for n, v in
+                      ((n, float(t)) for n, _, t in (i.partition("=") for i in alignment)))
+    variant = f"prosthesis {prosthesis}" + (f" ({shown})" if shown else "") if prosthesis else "able-bodied"
+    typer.echo(f"standing (gait3d), {mass:.1f} kg, BMI {bmi:.2f} ({body_height:.3f} m), {variant}: {sol.status} "
+               f"({sol.iterations} iterations, max residual {sol.max_residual:.1e})")
+    typer.echo(f"  pelvis height {deg['pelvis_ty']:.4f} m, tilt {deg['pelvis_tilt']:+.2f} deg, "
+               f"list {deg['pelvis_list']:+.2f} deg")
+    typer.echo(f"  {'joint (deg)':16s} {'right':>8s} {'left':>8s}")
+    for label, stem in (("hip flexion", "hip_flexion"), ("hip adduction", "hip_adduction"),
+                        ("hip rotation", "hip_rotation"), ("knee", "knee_angle"), ("ankle", "ankle_angle"),
+                        ("subtalar", "subtalar_angle"), ("mtp", "mtp_angle")):
+        typer.echo(f"  {label:16s} {deg[stem + '_r']:+8.2f} {deg[stem + '_l']:+8.2f}")
+    typer.echo(f"  lumbar extension {deg['lumbar_extension']:+.2f}, bending {deg['lumbar_bending']:+.2f}, "
+               f"rotation {deg['lumbar_rotation']:+.2f} deg")
+    grf = sol.grf_bw
+    typer.echo(f"  vertical GRF right {grf[1]:.3f} BW, left {grf[4]:.3f} BW, total {sol.vertical_grf_bw:.3f} BW")
+    if not sol.success:
+        raise typer.Exit(1)
+
+
 @app.command()
-def stand(height: float = typer.Option(1.80, help="body height (m)"),
-          mass: float = typer.Option(75.0, help="body mass (kg)"),
-          actuation: str = typer.Option("muscles", help="'muscles' or 'torques'"),
-          prosthesis: Optional[str] = typer.Option(None, help="prosthesis side: 'right' or 'left'")):
+def stand(height: Optional[float] = typer.Option(None, help="body height (m); planar default 1.80; gait3d: "
+                                                         "instead of --bmi"),
+          mass: Optional[float] = typer.Option(None, help="body mass (kg); default 75 (planar), the model's "
+                                                       "74.96 kg (gait3d)"),
+          actuation: str = typer.Option("muscles", help="'muscles' or 'torques' (planar model only)"),
+          prosthesis: Optional[str] = typer.Option(None, help="prosthesis side: 'right' or 'left'"),
+          model: str = typer.Option("planar", "--model", help="'planar' (chapter II-III) or 'gait3d' "
+                                                               "(chapter IV)"),
+          bmi: Optional[float] = typer.Option(None, help="gait3d: body mass index (kg/m^2); height sqrt(mass / "
+                                                       "BMI); default the model's 23.69"),
+          alignment: list[str] = typer.Option([], "--alignment", help="gait3d with --prosthesis: knee alignment "
+                                              "NAME=VALUE, repeatable; flexion, abduction, rotation (deg), "
+                                              "anterior, lateral (mm)"),
+          max_iter: int = typer.Option(1000, help="gait3d: IPOPT iteration limit per solve")):
     """Solve static standing for one subject and print the posture and ground reaction forces."""
+    if model == "gait3d":
+        if actuation != "muscles":
+            _fail(f"--actuation {actuation!r}: the gait3d model is muscle-driven only")
+        _stand_gait3d(mass, bmi, height, prosthesis, list(alignment or []), max_iter)
+        return
+    if model != "planar":
+        _fail(f"--model {model!r}: expected 'planar' or 'gait3d'")
+    for name, value in (("--bmi", bmi), ("--alignment", alignment or None)):
+        if value is not None:
+            _fail(f"{name}: only with --model gait3d")
+    height = 1.80 if height is None else height
+    mass = 75.0 if mass is None else mass
     from .model import Gait2D, ParameterError, ProsthesisParameters, default_parameters, layout
     from .ocp.standing import solve_standing
 
