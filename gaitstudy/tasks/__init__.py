@@ -16,6 +16,7 @@ from .options.gait import GaitOptions
 from .options.noisy_gait import NoisyGaitOptions
 from .options.pendulum import MuscleOptions, SwingupOptions
 from .options.reaching import ReachingOptions
+from .options.standing3d import Standing3DOptions
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,7 @@ TASKS = {task.name: task for task in (
     Task("reaching", ReachingOptions, "reaching", "solve"),
     Task("pendulum_swingup", SwingupOptions, "pendulum", "solve_swingup"),
     Task("muscle_pendulum", MuscleOptions, "pendulum", "solve_muscle_pendulum"),
+    Task("standing3d", Standing3DOptions, "standing3d", "solve"),
 )}
 
 

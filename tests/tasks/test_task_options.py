@@ -22,10 +22,11 @@ from gaitstudy.tasks.options.gait import (ContactOptions, GaitOptions, MuscleCon
 from gaitstudy.tasks.options.noisy_gait import NoisyGaitOptions
 from gaitstudy.tasks.options.pendulum import MuscleOptions, SwingupOptions
 from gaitstudy.tasks.options.reaching import ReachingOptions
+from gaitstudy.tasks.options.standing3d import Standing3DOptions
 
 STUDIES = sorted(Path(__file__).resolve().parents[2].joinpath("studies").glob("*.yaml"))
 MODELS = {"gait": GaitOptions, "noisy_gait": NoisyGaitOptions, "reaching": ReachingOptions,
-          "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions}
+          "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions, "standing3d": Standing3DOptions}
 
 
 def issue_paths(model, options) -> list[str]:
