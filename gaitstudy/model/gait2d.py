@@ -13,16 +13,23 @@ study sweeps are in p (parameter_vector.py), with ``model.p0`` the value for ``m
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import casadi as ca
 import numpy as np
 
 from . import layout, multibody, muscles, passive
 from .contact import contact_force
+from .interface import CollocationSpec
 from .joint_loads import joint_contact_forces
 from .parameter_vector import ParameterLayout, pack
 from .parameters import ModelParameters
 
 RANGE_FIELDS = {"hip": "hip_range_deg", "knee": "knee_range_deg", "ankle": "ankle_range_deg"}
+# Typical magnitudes IPOPT divides the states by.  Generalised velocities at 3 (rad/s, m/s) took
+# the 60-point chain from standing from 41 s to 26 s (same optimum); 2 or 5 were slower, scaling
+# the angles (0.5) or the hip height (0.2) much slower.
+VARIABLE_SCALE = {"q": 1.0, "hip_y": 1.0, "qdot": 3.0}
 
 
 class Gait2D:
@@ -178,6 +185,11 @@ class Gait2D:
                     moments.append(passive.range_of_motion_moment(phi, phidot, lo, hi, self.params.passive))
         return ca.vertcat(*moments)
 
+    def collocation_spec(self) -> CollocationSpec:
+        """What the collocation core reads from the model (`interface.CollocationSpec`); depends on
+        the actuation only (:func:`planar_collocation_spec`)."""
+        return planar_collocation_spec(self.params.actuation)
+
     def structure_key(self) -> tuple:
         """What is compiled into the Functions (everything except the vector p)."""
         pr = self.params
@@ -236,3 +248,41 @@ class Gait2D:
             lo[layout.LCE], hi[layout.LCE] = 0.2, 2.5
             lo[layout.ACT], hi[layout.ACT] = 0.0, 1.0
         return lo, hi
+
+
+@lru_cache(maxsize=None)
+def planar_collocation_spec(actuation: str) -> CollocationSpec:
+    """The planar model's `interface.CollocationSpec`: hip x forward; states scaled by VARIABLE_SCALE;
+    residual rows as state increments over one step h: kinematic and activation rows times h,
+    equations of motion times h / M_ii (the mass matrix diagonal of the reference 75 kg / 1.80 m
+    body standing upright, so the scale, and with it the compiled NLP, depends on the actuation
+    only), contraction rows (Fiso) unscaled; joint angles q[3:], the legs swapped by
+    `layout.mirror_permutation` (no sign changes in the sagittal plane)."""
+    from . import default_parameters
+    reference = Gait2D(default_parameters(actuation=actuation))
+    x = np.zeros(reference.nx)
+    x[1] = 0.53 * reference.params.body.height_m
+    df_dxdot = np.asarray(reference.jacobians(x, np.zeros(reference.nx), np.zeros(reference.nu),
+                                              reference.p0)[2])
+    divisors = [None] * reference.nx
+    mass_diagonal = np.diag(df_dxdot)
+    for i in range(layout.NQ):
+        divisors[i] = 1.0
+        divisors[layout.NQ + i] = float(mass_diagonal[layout.NQ + i])
+    if reference.muscle_driven:
+        for i in range(layout.ACT.start, layout.ACT.stop):
+            divisors[i] = 1.0
+    scale = np.ones(reference.nx)
+    scale[layout.Q] = VARIABLE_SCALE["q"]
+    scale[1] = VARIABLE_SCALE["hip_y"]
+    scale[layout.QDOT] = VARIABLE_SCALE["qdot"]
+    mirror = layout.mirror_permutation(reference.muscle_driven)
+    return CollocationSpec(
+        forward_index=layout.COORDINATES.index("hip_x"),
+        state_scale=tuple(float(v) for v in scale),
+        residual_divisors=tuple(divisors),
+        joint_angles=(3, layout.NQ), joint_velocities=(layout.NQ + 3, 2 * layout.NQ),
+        activations=(layout.ACT.start, layout.ACT.stop) if reference.muscle_driven else None,
+        mirror_x=tuple(int(i) for i in mirror["x"]), mirror_u=tuple(int(i) for i in mirror["u"]),
+        mirror_x_sign=None, mirror_u_sign=None,
+        point_output_rows=(4, layout.NJ))

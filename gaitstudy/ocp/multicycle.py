@@ -59,7 +59,7 @@ from ..model.gait2d import Gait2D
 from ..model.parameter_vector import ParameterLayout
 from . import objectives, point_blocks
 from .built_cache import BuiltCache
-from .nlp import HIP_X, NOMINAL_CYCLE_S, point_bounds, residual_row_scale, variable_scale
+from .nlp import NOMINAL_CYCLE_S, point_bounds, residual_row_scale, variable_scale
 from .problem import GaitProblem
 from .stochastic import multi_cycle_previous
 from .structure import NLPStructure, canonical_json, model_part, structure_of
@@ -68,6 +68,7 @@ from .transcription import cycle_fraction, point_phases
 
 FEEDBACK = ("shared", "none")
 MULTICYCLE_TERMS = ("tracking", "effort", "regularisation")
+HIP_X = layout.COORDINATES.index("hip_x")  # the planar model's forward coordinate
 NOISE_ROW0 = layout.NQ + 3  # equation-of-motion row of the first joint (hip_r)
 OPEN_LOOP_RANGE = (-1.0, 2.0)  # bounds of a muscle's open-loop u0 (the total u has the path constraints)
 
@@ -337,7 +338,7 @@ def _transcribe(s: MultiCycleStructure, model: Gait2D, z, P, F, Q):
             terms[term] = objectives.regularisation(X[1:, :], x_next[1:, :], U, u_next) / C ** 2
     objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(g_s.weighted))
     present = _present_muscles(model) if g_s.muscle_driven else []
-    row_scale = residual_row_scale(g_s.actuation, NOMINAL_CYCLE_S * cycle_fraction(g_s.cycle) / n)
+    row_scale = residual_row_scale(g_s.collocation, NOMINAL_CYCLE_S * cycle_fraction(g_s.cycle) / n)
     g = ca.vertcat(ca.vec(F * row_scale), *([ca.vec(U[present, :])] if present else []))
     return objective, g, ca.vertcat(X, Xdot, U, E), terms
 

@@ -7,7 +7,10 @@ NLP parameters P (so one built solver serves every job of the same structure):
   | duration_mean, duration_sd (s)
 Constraints g: the dynamics residual at every collocation point, each row multiplied by
 ``residual_row_scale`` (so IPOPT sees O(1) numbers); the trapezoid integration defects; J_t - eps_t <= 0
-per constrained term.  IPOPT's variables are z / ``variable_scale`` (VARIABLE_SCALE).  The point
+per constrained term.  IPOPT's variables are z / ``variable_scale``.  The model (any
+`model.interface.GaitModel`) lends its Functions; its `CollocationSpec` (row and variable scales,
+forward coordinate, mirror maps, joint-angle and activation ranges, point output sizes) is kept in
+the structure, so nothing here is specific to one model.  The point
 function (dynamics + the outputs the objective needs) is one SX Function of one point; IPOPT's gradient,
 Jacobian and Hessian are assembled from its derivative blocks mapped over the points
 (``point_blocks``).
@@ -25,8 +28,7 @@ import casadi as ca
 import numpy as np
 
 from .. import interrupt, metabolics
-from ..model import default_parameters, layout
-from ..model.gait2d import Gait2D
+from ..model.interface import CollocationSpec, GaitModel
 from ..model.parameter_vector import ParameterLayout
 from . import objectives, point_blocks
 from .problem import GaitProblem
@@ -36,35 +38,24 @@ from .tracking import TRACKED, TrackingData, winter_data
 from .transcription import DecisionLayout, Periodicity, collocate, collocation_phases, cycle_fraction
 
 NOMINAL_CYCLE_S = 1.14
-# Typical magnitudes IPOPT divides the variables by.  Generalised velocities at 3 (rad/s, m/s) took
-# the 60-point chain from standing from 41 s to 26 s (same optimum); 2 or 5 were slower, scaling
-# the angles (0.5) or the hip height (0.2) much slower.  xdot (trapezoid derivatives) follows q, qdot.
-VARIABLE_SCALE = {"q": 1.0, "hip_y": 1.0, "qdot": 3.0, "xdot": 1.0}
-HIP_X = 0
-POINT_OUTPUT_ROWS = (4, len(layout.JOINTS), 1)  # Q at a point: GRF (BW) | joint moments | metabolic rate
+XDOT_SCALE = 1.0  # xdot (trapezoid derivatives) scaled as the states
 
 
-def residual_row_scale(actuation: str, step_s: float) -> np.ndarray:
+def point_output_rows(s: NLPStructure) -> tuple:
+    """Rows of Q at a point: GRF (BW) | joint moments | metabolic rate."""
+    return tuple(s.collocation.point_output_rows) + (1,)
+
+
+def residual_row_scale(spec: CollocationSpec, step_s: float) -> np.ndarray:
     """Multiplier per residual row that makes each row read as a state increment over one nominal
-    step h (s): kinematic and activation rows times h; equations of motion times h / M_ii (the mass
-    matrix diagonal of the reference 75 kg / 1.80 m body standing upright, so the scale, and with it
-    the compiled NLP, depends on the actuation only); contraction rows (Fiso) unscaled."""
-    reference = Gait2D(default_parameters(actuation=actuation))
-    x = np.zeros(reference.nx)
-    x[1] = 0.53 * reference.params.body.height_m
-    df_dxdot = np.asarray(reference.jacobians(x, np.zeros(reference.nx), np.zeros(reference.nu),
-                                              reference.p0)[2])
-    scale = np.ones(reference.nx)
-    scale[layout.Q] = step_s
-    scale[layout.QDOT] = step_s / np.diag(df_dxdot)[layout.QDOT]
-    if reference.muscle_driven:
-        scale[layout.ACT] = step_s
-    return scale
+    step h (s): the model's ``CollocationSpec.residual_row_scale`` (for the planar model, which
+    depends on the actuation only: `gait2d.planar_collocation_spec`)."""
+    return spec.residual_row_scale(step_s)
 
 
 def metabolic_properties(p) -> tuple[metabolics.MuscleProperties, list[int]]:
     """Properties of the muscles present (Fmax > 0; a prosthesis removes some) from a model vector
-    p, and their indices in layout.MUSCLES; fast-twitch fractions from Table I."""
+    p, and their indices in the planar layout.MUSCLES; fast-twitch fractions from Table I."""
     muscles = MetabolicMuscles.of(p)
     return muscles.properties(), list(muscles.present)
 
@@ -87,15 +78,12 @@ def decision_layout(s: NLPStructure) -> DecisionLayout:
 
 
 def variable_scale(s: NLPStructure) -> np.ndarray:
-    """Typical magnitude of each decision variable (IPOPT sees z / scale): VARIABLE_SCALE per state
-    group, 1 for controls and the duration."""
-    x = np.ones(s.nx)
-    x[layout.Q] = VARIABLE_SCALE["q"]
-    x[1] = VARIABLE_SCALE["hip_y"]
-    x[layout.QDOT] = VARIABLE_SCALE["qdot"]
+    """Typical magnitude of each decision variable (IPOPT sees z / scale): the model's state scale
+    (``CollocationSpec.state_scale``), 1 for controls and the duration."""
+    x = np.array(s.collocation.state_scale, dtype=float)
     n = s.nodes
     return decision_layout(s).pack(np.tile(x[:, None], n), np.ones((s.nu, n)),
-                                   np.tile(x[:, None], n) * VARIABLE_SCALE["xdot"], 1.0)
+                                   np.tile(x[:, None], n) * XDOT_SCALE, 1.0)
 
 
 @dataclass
@@ -134,7 +122,7 @@ class BuiltNLP:
 
     @property
     def periodicity(self) -> Periodicity:
-        return Periodicity(self.structure.muscle_driven, self.structure.cycle == "half")
+        return Periodicity.of(self.structure.collocation, self.structure.cycle == "half")
 
     @property
     def params(self) -> ParameterLayout:
@@ -152,7 +140,7 @@ class BuiltNLP:
 
 
 # ---------------------------------------------------------------------------------- building
-def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
+def build(structure: NLPStructure, model: GaitModel) -> BuiltNLP:
     """Build the NLP of ``structure``; ``model`` (any model of that structure) only lends its
     symbolic Functions and is not kept.  IPOPT's derivatives come from per-point blocks
     (``point_blocks``); ``solver.compile``: those blocks as cached C."""
@@ -161,7 +149,7 @@ def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
     start = time.perf_counter()
     s, n = structure, structure.nodes
     decision, params = decision_layout(s), parameter_layout(s)
-    periodicity = Periodicity(s.muscle_driven, s.cycle == "half")
+    periodicity = Periodicity.of(s.collocation, s.cycle == "half")
     point = _point_function(s, model)
     sizes = (point.size1_out(0), point.size1_out(1))
     x, P = ca.MX.sym("x", decision.size), ca.MX.sym("P", params.size)
@@ -180,9 +168,10 @@ def build(structure: NLPStructure, model: Gait2D) -> BuiltNLP:
     Xc, Xdc, Uc = inputs[:s.nx, :], inputs[s.nx:2 * s.nx, :], inputs[2 * s.nx:, :]
     outputs = model.outputs.map(n)(Xc, Xdc, Uc, par["model"])
     wanted = [k for k in SIGNALS if k in model.output_names]
+    (a0, a1), (v0, v1) = s.collocation.joint_angles, s.collocation.joint_velocities
     signal_function = ca.Function(
         "signals", [z, P],
-        [Xc[3:layout.NQ, :], Xc[layout.NQ + 3:2 * layout.NQ, :], Uc]
+        [Xc[a0:a1, :], Xc[v0:v1, :], Uc]
         + [outputs[model.output_names.index(k)] for k in wanted],
         ["z", "P"], ["joint_angles", "joint_velocities", "controls"] + wanted)
     return BuiltNLP(s, solver, term_function, signal_function, time.perf_counter() - start)
@@ -195,16 +184,16 @@ def _transcribe(s: NLPStructure, periodicity: Periodicity, z, P, F, Q):
     par = parameter_layout(s).unpack(P)
     X, U, V, T = decision_layout(s).unpack(z)
     Xc, Xdc, Uc, extra = collocate(s, periodicity, X, U, V, T, par["speed"])
-    grf, moments, edot = ca.vertsplit(Q, list(np.cumsum((0,) + POINT_OUTPUT_ROWS)))
+    grf, moments, edot = ca.vertsplit(Q, list(np.cumsum((0,) + point_output_rows(s))))
     terms = _terms(s, periodicity, X, U, Uc, Xc, grf, moments, edot, T, par)
     step = NOMINAL_CYCLE_S * cycle_fraction(s.cycle) / s.nodes
-    constraints = [ca.vec(F * residual_row_scale(s.actuation, step))] + extra
+    constraints = [ca.vec(F * residual_row_scale(s.collocation, step))] + extra
     constraints += [terms[t] - par["upper_bounds"][i] for i, t in enumerate(s.constrained)]
     objective = sum(par["weights"][i] * terms[t] for i, t in enumerate(s.weighted)) if s.weighted else 0
     return objective, ca.vertcat(*constraints), ca.vertcat(Xc, Xdc, Uc), terms
 
 
-def _point_function(s: NLPStructure, model: Gait2D) -> ca.Function:
+def _point_function(s: NLPStructure, model: GaitModel) -> ca.Function:
     """(y, p) -> (F, Q) at one point, y = [x; xdot; u]: the residual f(x, xdot, u, p) (unscaled) and
     Q = [GRF (BW); joint moments (N m); metabolic rate (W)]."""
     y, p = ca.SX.sym("y", 2 * model.nx + model.nu), ca.SX.sym("p", model.np)
@@ -212,8 +201,8 @@ def _point_function(s: NLPStructure, model: Gait2D) -> ca.Function:
     out = model.outputs(x=x, xdot=xdot, u=u, p=p)
     edot = _metabolic_rate(s, u, out) if s.metabolic_muscles is not None else ca.SX(0)
     Q = ca.vertcat(out["grf_bw"], out["joint_moments"], edot)
-    if Q.shape[0] != sum(POINT_OUTPUT_ROWS):
-        raise ValueError(f"point outputs: {Q.shape[0]} rows, expected {POINT_OUTPUT_ROWS}")
+    if Q.shape[0] != sum(point_output_rows(s)):
+        raise ValueError(f"point outputs: {Q.shape[0]} rows, expected {point_output_rows(s)}")
     return ca.Function("point", [y, p], [model.dynamics(x, xdot, u, p), Q])
 
 
@@ -234,12 +223,17 @@ def _terms(s: NLPStructure, periodicity, X, U, Uc, Xc, grf, moments, edot, T, pa
     out = {}
     for term in s.terms:
         if term == "tracking":
-            signals = ca.vertcat(Xc[3:layout.NQ, :], grf)
+            a0, a1 = s.collocation.joint_angles
+            signals = ca.vertcat(Xc[a0:a1, :], grf)
             mean = ca.reshape(par["track_mean"], len(TRACKED), n)
             sd = ca.reshape(par["track_sd"], len(TRACKED), n)
             out[term] = objectives.tracking(signals, mean, sd, T, par["duration_mean"], par["duration_sd"])
         elif term == "effort":
-            out[term] = objectives.effort(Xc[layout.ACT, :] if s.effort_of == "activations" else Uc)
+            if s.effort_of == "activations":
+                a0, a1 = s.collocation.activations
+                out[term] = objectives.effort(Xc[a0:a1, :])
+            else:
+                out[term] = objectives.effort(Uc)
         elif term == "asymmetry":
             out[term] = objectives.asymmetry(moments, interval / n)
         elif term == "regularisation":
@@ -247,20 +241,20 @@ def _terms(s: NLPStructure, periodicity, X, U, Uc, Xc, grf, moments, edot, T, pa
             u_next = ca.horzcat(U[:, 1:], periodicity.next_control(U[:, 0]))
             out[term] = objectives.regularisation(X[1:, :], x_next[1:, :], U, u_next)
         elif term == "metabolic":
-            mass = body_mass(ParameterLayout.default().unpack(par["model"]))
+            mass = body_mass(ParameterLayout.default().unpack(par["model"]))  # planar p (3D: refused)
             speed = par["speed"] if s.metabolic_per == "distance" else 1.0
             out[term] = objectives.metabolic(edot, mass, speed)
     return out
 
 
 # ---------------------------------------------------------------------------------- one job's numbers
-def check_structure(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem) -> None:
+def check_structure(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem) -> None:
     """Raise ValueError unless ``nlp`` was built for the structure of (model, problem)."""
     if structure_of(model, problem).digest != nlp.structure.digest:
         raise ValueError("the NLP was built for another structure than this model and problem")
 
 
-def parameter_vector(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem, speed: float | None = None,
+def parameter_vector(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem, speed: float | None = None,
                      weights: dict | None = None, upper_bounds: dict | None = None,
                      tracking: TrackingData | None = None) -> np.ndarray:
     """P for one job: model.p0; ``speed`` (default problem.speed_m_per_s); problem.weights and
@@ -287,7 +281,7 @@ def parameter_vector(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem, speed: 
     return P
 
 
-def point_bounds(model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, ...]:
+def point_bounds(model: GaitModel, problem: GaitProblem) -> tuple[np.ndarray, ...]:
     """(x lower, x upper, u lower, u upper) at one point: the model's bounds, problem.bounds override
     by name (KeyError for a name that is neither a state nor a control)."""
     xlo, xhi = model.state_bounds()
@@ -304,14 +298,15 @@ def point_bounds(model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, ...]:
     return xlo, xhi, ulo, uhi
 
 
-def variable_bounds(nlp: BuiltNLP, model: Gait2D, problem: GaitProblem) -> tuple[np.ndarray, np.ndarray]:
+def variable_bounds(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem) -> tuple[np.ndarray, np.ndarray]:
     """Bounds on z: the model's state and control bounds (problem.bounds override by name) at every
-    point, hip x at point 0 pinned to 0, the duration fixed or within duration_bounds_s."""
+    point, the forward coordinate (hip x, pelvis_tx) at point 0 pinned to 0, the duration fixed or within duration_bounds_s."""
     check_structure(nlp, model, problem)
     n = problem.nodes
     xlo, xhi, ulo, uhi = point_bounds(model, problem)
     Xlo, Xhi = np.tile(xlo[:, None], n), np.tile(xhi[:, None], n)
-    Xlo[HIP_X, 0] = Xhi[HIP_X, 0] = 0.0
+    forward = nlp.structure.collocation.forward_index
+    Xlo[forward, 0] = Xhi[forward, 0] = 0.0
     vlo = np.full((model.nx, n), -np.inf)
     tlo, thi = ((problem.duration_s, problem.duration_s) if problem.duration_s is not None
                 else problem.duration_bounds_s)

@@ -5,7 +5,7 @@ everything else (the model vector p, speed, weights, term bounds, variable bound
 duration, guesses) is a value computed per job and handed to the solver as NLP parameters and bounds.
 
   structure = model structure (actuation, prosthesis side, the constants compiled into the model's
-              Functions, the length of p) + transcription (nodes, scheme, cycle, free duration) +
+              Functions, the length of p, its `model.interface.CollocationSpec`) + transcription (nodes, scheme, cycle, free duration) +
               terms (weighted, constrained; for a metabolic term its model, normalisation, smoothing
               epsilon and the muscle properties compiled into it) + IPOPT settings
   digest    = SHA-256 of the canonical JSON of the structure (as ``study.expand.digest``)
@@ -22,7 +22,7 @@ from typing import Optional
 import numpy as np
 
 from .. import metabolics
-from ..model.gait2d import Gait2D
+from ..model.interface import CollocationSpec, GaitModel
 from ..model.parameter_vector import ParameterLayout
 from .problem import GaitProblem, ProblemError, SolverSettings
 
@@ -77,7 +77,8 @@ class NLPStructure:
     """Everything that is compiled into a gait NLP and its IPOPT solver (module docstring).
 
     ``model_constants`` is the canonical JSON of the model constants compiled into its Functions
-    (``Gait2D.structure_key`` without actuation and prosthesis side)."""
+    (``structure_key`` of the model without actuation and prosthesis side); ``collocation`` what the
+    core reads from the model besides its Functions."""
 
     actuation: str
     prosthesis_side: Optional[str]
@@ -85,6 +86,7 @@ class NLPStructure:
     nx: int
     nu: int
     np: int
+    collocation: CollocationSpec
     nodes: int
     scheme: str
     cycle: str
@@ -118,22 +120,28 @@ class NLPStructure:
         return (self.actuation, self.prosthesis_side, self.model_constants, self.np)
 
 
-def model_part(model: Gait2D) -> tuple:
+def model_part(model: GaitModel) -> tuple:
     """The model's share of a structure (NLPStructure.model_part)."""
     actuation, side, *constants = model.structure_key()
     return (actuation, side, canonical_json(constants), model.np)
 
 
-def structure_of(model: Gait2D, problem: GaitProblem) -> NLPStructure:
+def structure_of(model: GaitModel, problem: GaitProblem) -> NLPStructure:
     """The structure of the NLP that solves ``problem`` for ``model`` (a pure function)."""
     actuation, side, *constants = model.structure_key()
     metabolic = "metabolic" in problem.terms
     effort = "effort" in problem.terms
-    if effort and problem.effort_of == "activations" and actuation != "muscles":
+    spec = model.collocation_spec()
+    if effort and problem.effort_of == "activations" and spec.activations is None:
         raise ProblemError("problem field 'effort_of: activations' needs the muscle-driven model")
+    unsupported = [t for t in problem.terms if t in spec.unsupported_terms]
+    if unsupported:
+        raise ProblemError(f"objective terms {unsupported} are not available for this model")
+    if problem.cycle == "half" and spec.mirror_x is None:
+        raise ProblemError("problem field 'cycle: half' needs a model with a left/right mirror map")
     return NLPStructure(
         actuation=actuation, prosthesis_side=side, model_constants=canonical_json(constants),
-        nx=model.nx, nu=model.nu, np=model.np, nodes=problem.nodes, scheme=problem.scheme,
+        nx=model.nx, nu=model.nu, np=model.np, collocation=spec, nodes=problem.nodes, scheme=problem.scheme,
         cycle=problem.cycle, free_duration=problem.duration_s is None, terms=problem.terms,
         weighted=tuple(t for t in problem.terms if t in problem.weights),
         constrained=problem.constrained_terms,

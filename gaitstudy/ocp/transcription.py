@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..model import layout
+from ..model.interface import CollocationSpec
 from .problem import GaitProblem
 
 
@@ -67,34 +67,50 @@ class DecisionLayout:
 
 
 class Periodicity:
-    """The map S (and its inverse) between the start of one simulated interval and the next."""
+    """The map S (and its inverse) between the start of one simulated interval and the next: the
+    forward translation d on entry ``forward_index``; for a half cycle first the mirror map,
+    x -> sign * x[perm] (``sign`` None: all +1), an involution."""
 
-    def __init__(self, muscle_driven: bool, half_cycle: bool):
-        perms = layout.mirror_permutation(muscle_driven)
-        self.state_perm = perms["x"] if half_cycle else None
-        self.control_perm = perms["u"] if half_cycle else None
+    def __init__(self, forward_index: int = 0, state_perm=None, control_perm=None,
+                 state_sign=None, control_sign=None):
+        self.forward_index = forward_index
+        self.state_perm, self.control_perm = state_perm, control_perm
+        self.state_sign, self.control_sign = state_sign, control_sign
 
-    @staticmethod
-    def _shift(x, d):
-        """x + d e_0 (the forward translation acts on the first entry, the hip x)."""
+    @classmethod
+    def of(cls, spec: CollocationSpec, half_cycle: bool) -> "Periodicity":
+        """The periodicity of a model (its `CollocationSpec`) for a full or a half cycle."""
+        if not half_cycle:
+            return cls(spec.forward_index)
+        if spec.mirror_x is None:
+            raise ValueError("a half cycle needs a model with a left/right mirror map")
+        return cls(spec.forward_index, np.array(spec.mirror_x), np.array(spec.mirror_u),
+                   spec.mirror_x_sign, spec.mirror_u_sign)
+
+    def _shift(self, x, d):
+        """x + d e_k (the forward translation acts on the forward coordinate, e.g. the hip x)."""
         unit = np.zeros((x.shape[0], 1))
-        unit[0] = 1.0
+        unit[self.forward_index] = 1.0
         return x + d * unit
 
-    def _permute(self, x, perm):
-        return x if perm is None else x[perm.tolist()]
+    @staticmethod
+    def _permute(x, perm, sign=None):
+        if perm is None:
+            return x
+        x = x[perm.tolist()]
+        return x if sign is None else x * np.asarray(sign, dtype=float).reshape(-1, 1)
 
     def forward(self, x, d):
         """S(x) = mirror(x) + [d, 0, ...]."""
-        return self._shift(self._permute(x, self.state_perm), d)
+        return self._shift(self._permute(x, self.state_perm, self.state_sign), d)
 
     def backward(self, x, d):
         """S^-1(x): undo the shift, then mirror (an involution)."""
-        return self._permute(self._shift(x, -d), self.state_perm)
+        return self._permute(self._shift(x, -d), self.state_perm, self.state_sign)
 
     def next_control(self, u):
         """The controls at the start of the next interval (mirrored for a half cycle)."""
-        return self._permute(u, self.control_perm)
+        return self._permute(u, self.control_perm, self.control_sign)
 
 
 def cycle_fraction(cycle: str) -> float:

@@ -44,7 +44,7 @@ def _model(kind: str) -> Gait2D:
 def _expanded_reference(built, model, problem):
     """grad f, jac g and the Lagrangian Hessian by CasADi's AD of the whole NLP expanded to SX."""
     s, n = built.structure, problem.nodes
-    per = Periodicity(s.muscle_driven, s.cycle == "half")
+    per = Periodicity.of(s.collocation, s.cycle == "half")
     x, P = ca.MX.sym("x", built.decision.size), ca.MX.sym("P", built.params.size)
     point = nlp_module._point_function(s, model)
     z = variable_scale(s) * x

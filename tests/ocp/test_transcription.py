@@ -5,11 +5,12 @@ import numpy as np
 import pytest
 
 from gaitstudy.ocp.problem import GaitProblem
+from gaitstudy.model.gait2d import planar_collocation_spec
 from gaitstudy.ocp.transcription import DecisionLayout, Periodicity, collocate
 
 
 def scalar_periodicity():
-    return Periodicity(muscle_driven=False, half_cycle=False)  # speed 0: S(x) = x
+    return Periodicity.of(planar_collocation_spec("torques"), half_cycle=False)  # speed 0: S(x) = x
 
 
 def test_backward_euler_defects_and_jacobian_by_hand():
@@ -46,7 +47,7 @@ def test_midpoint_and_trapezoid_points_by_hand():
 
 
 def test_periodicity_shift_and_mirror():
-    per = Periodicity(muscle_driven=False, half_cycle=True)
+    per = Periodicity.of(planar_collocation_spec("torques"), half_cycle=True)
     x = ca.DM(np.arange(18.0))
     y = np.asarray(per.forward(x, 0.5)).ravel()
     assert y[0] == 0.5 and y[1] == 1.0 and y[2] == 2.0

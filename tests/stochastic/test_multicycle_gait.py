@@ -7,6 +7,7 @@ import pytest
 
 from gaitstudy.model import Gait2D, layout
 from gaitstudy.ocp import multicycle
+from gaitstudy.model.gait2d import planar_collocation_spec
 from gaitstudy.ocp.nlp import NOMINAL_CYCLE_S, parameter_vector, residual_row_scale
 from gaitstudy.ocp.solve import gait_nlp, solve_gait
 from gaitstudy.tasks.options import parse
@@ -85,7 +86,7 @@ def test_noise_enters_one_equation_of_motion_row(setup):
     noise = np.zeros((2, 2 * NODES))
     noise[1, 7] = 5.0
     _, g1, _ = _evaluate(nlp, model, problem, z, noise)
-    scale = residual_row_scale("torques", NOMINAL_CYCLE_S / 2 / NODES)
+    scale = residual_row_scale(planar_collocation_spec("torques"), NOMINAL_CYCLE_S / 2 / NODES)
     row = 7 * 18 + layout.NQ + 3 + layout.JOINTS.index("knee_l")
     diff = g1 - g0
     assert diff[row] == pytest.approx(-5.0 * scale[layout.NQ + 3 + 4], rel=1e-12)
