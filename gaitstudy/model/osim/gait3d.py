@@ -1,5 +1,6 @@
 """The three-dimensional musculoskeletal model of chapter IV (section 4.2.1) as CasADi Functions of
-(x, xdot, u, p), with the interface of the planar `gaitstudy.model.gait2d.Gait2D`.
+(x, xdot, u, p), with the interface of the planar `gaitstudy.model.gait2d.Gait2D` (the collocation
+core's `gaitstudy.model.interface.GaitModel`; its `CollocationSpec` in `gait3d_interface`).
 
 Model: Hamner's OpenSim model with the chapter IV changes (`modifications.chapter4_model`): 33 DOF,
 92 muscles (Hamner's order), 10 arm coordinates driven by ideal torques, the 6 pelvis coordinates
@@ -387,10 +388,18 @@ class Gait3D:
 
     # ------------------------------------------------------------------ interface
     def structure_key(self) -> tuple:
-        """What is compiled in (everything but p)."""
-        return ("gait3d", pf.file_sha256(self.model_path), self.prosthesis_side, pf.settings_key(self.fit_settings),
-                self.arm_torque_limit_nm, tuple(self.passive.k_quadratic), tuple(self.passive.k_linear),
+        """What is compiled in (everything but p): (actuation, prosthesis side, *constants), the form
+        the collocation core reads (`model.interface.GaitModel`)."""
+        return ("muscles", self.prosthesis_side, "gait3d", pf.file_sha256(self.model_path),
+                pf.settings_key(self.fit_settings), self.arm_torque_limit_nm, tuple(self.passive.k_quadratic), tuple(self.passive.k_linear),
                 tuple(self.passive.lower), tuple(self.passive.upper))
+
+    def collocation_spec(self):
+        """What the collocation core reads from the model (`gait3d_interface.collocation_spec`)."""
+        if getattr(self, "_collocation_spec", None) is None:
+            from gaitstudy.model.osim.gait3d_interface import collocation_spec
+            self._collocation_spec = collocation_spec(self)
+        return self._collocation_spec
 
     def _p(self, p):
         return self.p0 if p is None else p

@@ -1,0 +1,84 @@
+"""The 3D model's `model.interface.CollocationSpec`: what the collocation core reads from `Gait3D`.
+
+  forward coordinate   pelvis_tx (pinned to 0 at point 0; shifted by speed x interval per cycle)
+  state scale          q 1 (rad, m), v 3 (rad/s, m/s; as the planar model), a 1, s the reference
+                       l_CE,opt of each muscle (s is in metres, 0.02..0.5 m: IPOPT sees s / l_CE,opt)
+  residual rows        as state increments over one nominal step h: dq/dt - v and the activation rows
+                       times h; eq 4.1 times h / M_ii (mass-matrix diagonal of the unscaled reference
+                       body at the default posture q = 0, the xdot-Jacobian's diagonal there; the
+                       contact forces do not depend on xdot); eq 4.6 rows (already / F_iso) unscaled
+  signals              joint_angles = q[6:33] and joint_velocities = v[6:33] (every coordinate but
+                       the six pelvis ones); activations a
+  mirror (half cycles) left and right swapped in the coordinates (``_r`` <-> ``_l``), muscles and
+                       arm torques; under the reflection z -> -z about the sagittal plane pelvis_list,
+                       pelvis_rotation, pelvis_tz, lumbar_bending and lumbar_rotation change sign
+                       (the paired leg and arm coordinates are defined mirror-symmetrically)
+  point outputs        grf_bw (6: R Fx Fy Fz, L Fx Fy Fz), joint_moments (33)
+  not available        tracking (Winter's planar signals are not mapped onto the 3D model),
+                       asymmetry (planar joint order), metabolic (planar parameter layout and Table I)
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from gaitstudy.model.interface import CollocationSpec
+
+VELOCITY_SCALE = 3.0
+MIRROR_SIGN_FLIPS = ("pelvis_list", "pelvis_rotation", "pelvis_tz", "lumbar_bending", "lumbar_rotation")
+UNSUPPORTED_TERMS = ("tracking", "asymmetry", "metabolic")
+N_PELVIS = 6
+
+
+def _swap(name: str) -> str:
+    if name.endswith("_r"):
+        return name[:-2] + "_l"
+    if name.endswith("_l"):
+        return name[:-2] + "_r"
+    return name
+
+
+def _mirror(names) -> np.ndarray:
+    """Permutation that swaps the _r and _l entries of ``names`` (others stay)."""
+    names = list(names)
+    return np.array([names.index(_swap(n)) for n in names])
+
+
+def mirror_maps(model) -> dict[str, np.ndarray]:
+    """{"x", "x_sign", "u", "u_sign"}: the mirrored state is x_sign * x[x] (likewise u)."""
+    nq, nm = model.nq, model.nm
+    q = _mirror(model.coordinates)
+    m = _mirror(model.muscles)
+    arms = _mirror(model.arm_coordinates)
+    q_sign = np.array([-1.0 if c in MIRROR_SIGN_FLIPS else 1.0 for c in model.coordinates])
+    x = np.concatenate([q, q + nq, m + 2 * nq, m + 2 * nq + nm])
+    x_sign = np.concatenate([q_sign, q_sign, np.ones(2 * nm)])
+    u = np.concatenate([m, arms + nm])
+    return {"x": x, "x_sign": x_sign, "u": u, "u_sign": np.ones(model.nu)}
+
+
+def collocation_spec(model) -> CollocationSpec:
+    """The `CollocationSpec` of a `Gait3D` (module docstring)."""
+    nq, nx = model.nq, model.nx
+    p0 = model.reference_parameters()
+    lceopt = model.param_layout.unpack(p0)["lceopt_m"]
+    scale = np.ones(nx)
+    scale[model.V] = VELOCITY_SCALE
+    scale[model.S] = lceopt
+    df_dxdot = np.asarray(model.jacobians(np.zeros(nx), np.zeros(nx), np.zeros(model.nu), p0)[2])
+    mass_diagonal = np.diag(df_dxdot)
+    divisors = [None] * nx
+    for i in range(nq):
+        divisors[i] = 1.0
+        divisors[nq + i] = float(mass_diagonal[nq + i])
+    for i in range(model.A.start, model.A.stop):
+        divisors[i] = 1.0
+    mirror = mirror_maps(model)
+    return CollocationSpec(
+        forward_index=model.coordinates.index("pelvis_tx"),
+        state_scale=tuple(float(v) for v in scale),
+        residual_divisors=tuple(divisors),
+        joint_angles=(N_PELVIS, nq), joint_velocities=(nq + N_PELVIS, 2 * nq),
+        activations=(model.A.start, model.A.stop),
+        mirror_x=tuple(int(i) for i in mirror["x"]), mirror_u=tuple(int(i) for i in mirror["u"]),
+        mirror_x_sign=tuple(float(v) for v in mirror["x_sign"]), mirror_u_sign=None,
+        point_output_rows=(6, nq), unsupported_terms=UNSUPPORTED_TERMS)

@@ -1,0 +1,104 @@
+"""The 3D model (Gait3D) enters the gait NLP through the same core as the planar one: a 5-point,
+effort-only, full-cycle, backward-Euler NLP, built without compiling (compiling the 3D Hessian takes
+~14 min), evaluated at the standing posture of `osim.standing.initial_guess` repeated over the points
+(no solve): its residual rows are the model's own residual (times the row scale), its Jacobian has
+one row per constraint."""
+
+import dataclasses
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from gaitstudy.model.interface import GaitModel
+from gaitstudy.model.osim.gait3d import Gait3D
+from gaitstudy.model.osim.standing import initial_guess
+from gaitstudy.ocp.nlp import (NOMINAL_CYCLE_S, build, parameter_vector, residual_row_scale, variable_bounds,
+                               variable_scale)
+from gaitstudy.ocp.problem import GaitProblem, ProblemError, SolverSettings
+from gaitstudy.ocp.structure import structure_of
+
+NODES = 5
+SPEED = 1.2
+DURATION = 1.1
+
+
+@pytest.fixture(scope="module")
+def model():
+    return Gait3D()
+
+
+@pytest.fixture(scope="module")
+def problem():
+    solver = dataclasses.replace(SolverSettings(), compile=False)
+    return GaitProblem(nodes=NODES, weights={"effort": 1.0}, speed_m_per_s=SPEED, solver=solver)
+
+
+@pytest.fixture(scope="module")
+def built(model, problem):
+    return build(structure_of(model, problem), model)
+
+
+def _guess(model):
+    """Standing posture at every point, pelvis_tx moving forward at SPEED over one cycle."""
+    x0, u0 = initial_guess(model, model.p0)
+    X, U = np.tile(x0[:, None], NODES), np.tile(u0[:, None], NODES)
+    k = model.coordinates.index("pelvis_tx")
+    X[k] = SPEED * DURATION * np.arange(NODES) / NODES
+    X[model.nq + k] = SPEED
+    return X, U
+
+
+def test_gait3d_is_a_gait_model(model):
+    assert isinstance(model, GaitModel)
+    spec = model.collocation_spec()
+    assert spec.forward_index == model.coordinates.index("pelvis_tx")
+    assert len(spec.state_scale) == len(spec.residual_divisors) == model.nx
+    perm, sign = np.array(spec.mirror_x), np.array(spec.mirror_x_sign)
+    assert np.array_equal(perm[perm], np.arange(model.nx))  # an involution
+    assert np.array_equal(sign[perm] * sign, np.ones(model.nx))
+    assert model.state_names[perm[model.state_names.index("q_hip_flexion_r")]] == "q_hip_flexion_l"
+    assert sign[model.state_names.index("q_pelvis_tz")] == -1.0
+    assert model.control_names[spec.mirror_u[model.control_names.index("tau_elbow_flex_r")]] == "tau_elbow_flex_l"
+
+
+def test_residual_rows_are_the_models_residual(model, problem, built):
+    X, U = _guess(model)
+    z = built.decision.pack(X, U, None, DURATION)
+    P = parameter_vector(built, model, problem)
+    x = z / variable_scale(built.structure)
+    g = np.asarray(built.solver.get_function("nlp_g")(x, P)).ravel()
+    assert g.shape == (model.nx * NODES,)
+    h = DURATION / NODES
+    X_prev = np.roll(X, 1, axis=1)
+    X_prev[model.coordinates.index("pelvis_tx"), 0] -= SPEED * DURATION  # periodicity: one cycle back
+    scale = residual_row_scale(built.structure.collocation, NOMINAL_CYCLE_S / NODES)
+    for i in range(NODES):
+        f = model.residual(X[:, i], (X[:, i] - X_prev[:, i]) / h, U[:, i])
+        np.testing.assert_allclose(g[i * model.nx:(i + 1) * model.nx], f * scale, rtol=1e-9, atol=1e-9)
+    f_val = float(built.solver.get_function("nlp_f")(x, P))
+    assert f_val == pytest.approx(np.mean(U ** 2) , rel=1e-12)
+    g_jac, jac = built.solver.get_function("nlp_jac_g")(x, P)
+    assert jac.shape == (g.size, x.size) and np.allclose(np.asarray(g_jac).ravel(), g)
+    assert np.all(np.isfinite(jac.nonzeros()))
+    # the Jacobian of the residual rows at point 0 w.r.t. its state equals the model's (chain rule)
+    _, df_dx, df_dxdot, _ = model.jacobians(X[:, 0], (X[:, 0] - X_prev[:, 0]) / h, U[:, 0], model.p0)
+    expected = (np.asarray(df_dx) + np.asarray(df_dxdot) / h) * scale[:, None] * variable_scale(built.structure)[:model.nx]
+    np.testing.assert_allclose(np.asarray(ca.densify(jac[:model.nx, :model.nx])), expected, rtol=1e-8, atol=1e-8)
+
+
+def test_bounds_pin_pelvis_tx_and_signals(model, problem, built):
+    lo, hi = variable_bounds(built, model, problem)
+    k = model.coordinates.index("pelvis_tx")
+    assert lo[k] == hi[k] == 0.0
+    X, U = _guess(model)
+    z = built.decision.pack(X, U, None, DURATION)
+    signals = built.signal_function(z=z, P=parameter_vector(built, model, problem))
+    np.testing.assert_array_equal(np.asarray(signals["joint_angles"]), X[6:model.nq])
+    assert signals["grf_bw"].shape == (6, NODES)
+
+
+@pytest.mark.parametrize("weights", [{"tracking": 1.0}, {"metabolic": 1.0}])
+def test_terms_the_3d_model_cannot_provide_are_refused(model, weights):
+    with pytest.raises(ProblemError, match="not available"):
+        structure_of(model, GaitProblem(nodes=NODES, weights=weights))
