@@ -12,6 +12,7 @@
   passive_moments  range-of-motion springs and the prosthetic joints (section 4.2.1)
   modifications    chapter IV's changes to Hamner's model
   gait3d           the assembled model: implicit dynamics f(x, xdot, u, p) = 0 and outputs
+  gait3d_interface what the collocation core reads from it (model.interface.CollocationSpec)
   standing         static standing of the 3D model
 OpenSim itself is never imported: it is the reference the tests compare with
 (tools/opensim_reference/)."""
