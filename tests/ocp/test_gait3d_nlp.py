@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from gaitstudy.model.interface import GaitModel
+from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim.gait3d import Gait3D
 from gaitstudy.model.osim.standing import initial_guess
 from gaitstudy.ocp.nlp import (NOMINAL_CYCLE_S, build, parameter_vector, residual_row_scale, variable_bounds,
@@ -102,3 +103,49 @@ def test_bounds_pin_pelvis_tx_and_signals(model, problem, built):
 def test_terms_the_3d_model_cannot_provide_are_refused(model, weights):
     with pytest.raises(ProblemError, match="not available"):
         structure_of(model, GaitProblem(nodes=NODES, weights=weights))
+
+
+def _mirrored(v, perm, sign):
+    """sign * v[perm] (a spec's sign of None: all +1)."""
+    swapped = np.asarray(v)[np.asarray(perm)]
+    return swapped if sign is None else np.asarray(sign) * swapped
+
+
+def test_the_mirror_map_reflects_every_body_about_the_sagittal_plane(model):
+    """Under the signed mirror of the spec, body b of the mirrored posture is body b' (left <-> right)
+    of the posture reflected z -> -z: position Z p, rotation Z R Z (exactly: the file is symmetric)."""
+    spec = model.collocation_spec()
+    rng = np.random.default_rng(3)
+    lo, hi = model.state_bounds()
+    q = np.clip(rng.uniform(-0.4, 0.4, model.nq), lo[:model.nq], hi[:model.nq])
+    nq = model.nq
+    qm = _mirrored(q, spec.mirror_x[:nq], spec.mirror_x_sign[:nq])
+    poses, mirrored = kin.body_poses(model.base, q), kin.body_poses(model.base, qm)
+    Z = np.diag([1.0, 1.0, -1.0])
+
+    def other(body):
+        return body[:-2] + {"_r": "_l", "_l": "_r"}[body[-2:]] if body[-2:] in ("_r", "_l") else body
+
+    for body, (R, p) in poses.items():
+        Rm, pm = (np.asarray(a, dtype=float) for a in mirrored[other(body)])
+        assert np.allclose(Z @ np.asarray(p, dtype=float), pm, atol=1e-12), body
+        assert np.allclose(Z @ np.asarray(R, dtype=float) @ Z, Rm, atol=1e-12), body
+
+
+def test_the_residual_of_a_mirrored_state_is_the_mirrored_residual(model):
+    """f(Mx, Mxdot, Mu) = M f(x, xdot, u) at a random state, within the left/right difference of the
+    separately fitted muscle paths (a wrong sign in the mirror gives errors of the rows' own size)."""
+    spec = model.collocation_spec()
+    rng = np.random.default_rng(4)
+    lo, hi = model.state_bounds()
+    lo, hi = np.where(np.isfinite(lo), lo, -1.0), np.where(np.isfinite(hi), hi, 1.0)
+    x = lo + (hi - lo) * rng.random(model.nx)
+    x[model.coordinates.index("pelvis_ty")] = 0.95
+    xdot = 0.5 * rng.normal(size=model.nx)
+    u = 0.5 * rng.random(model.nu)
+    f = model.residual(x, xdot, u)
+    mx = lambda v: _mirrored(v, spec.mirror_x, spec.mirror_x_sign)  # noqa: E731
+    f_mirrored = model.residual(mx(x), mx(xdot), _mirrored(u, spec.mirror_u, spec.mirror_u_sign))
+    for block in (model.Q, model.V, model.A, model.S):
+        scale = np.abs(f[block]).max()
+        assert np.abs(f_mirrored[block] - mx(f)[block]).max() <= 0.01 * scale
