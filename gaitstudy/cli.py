@@ -26,35 +26,36 @@ def _fail(message: str, code: int = 2):
     raise typer.Exit(code)
 
 
-#: `stand --model gait3d --alignment NAME=VALUE`: name -> (Gait3D block, unit, factor to rad or m, limit)
-_ALIGNMENT_OPTIONS = {"flexion": ("alignment_flexion", "deg", math.pi / 180.0, 20.0),
-                      "abduction": ("alignment_abduction", "deg", math.pi / 180.0, 20.0),
-                      "rotation": ("alignment_rotation", "deg", math.pi / 180.0, 20.0),
-                      "anterior": ("alignment_ap", "mm", 1e-3, 30.0),
-                      "lateral": ("alignment_ml", "mm", 1e-3, 30.0)}
-_MASS_KG, _BMI, _HEIGHT_M = (20.0, 250.0), (10.0, 60.0), (0.5, 3.0)
+#: `stand --model gait3d --alignment NAME=VALUE`: name -> (field of the standing3d task's alignment
+#: options, unit); their bounds and the conversion to Gait3D's blocks are those options'.
+_ALIGNMENT_OPTIONS = {"flexion": ("flexion_deg", "deg"), "abduction": ("abduction_deg", "deg"),
+                      "rotation": ("rotation_deg", "deg"), "anterior": ("anterior_mm", "mm"),
+                      "lateral": ("lateral_mm", "mm")}
 
 
 def _parse_alignment(items: list[str]) -> dict[str, float]:
     """['abduction=10', ...] -> Gait3D alignment blocks (rad, m); bad input exits 2 naming --alignment."""
-    out = {}
+    from .tasks.options.standing3d import MAX_ALIGNMENT_DEG, MAX_ALIGNMENT_MM, AlignmentOptions
+
+    values = {}
     for item in items:
         name, sep, text = item.partition("=")
         name = name.strip().lower()
         if not sep or name not in _ALIGNMENT_OPTIONS:
             _fail(f"--alignment {item!r}: expected NAME=VALUE with NAME one of "
                   f"{', '.join(f'{n} ({v[1]})' for n, v in _ALIGNMENT_OPTIONS.items())}")
-        block, unit, factor, limit = _ALIGNMENT_OPTIONS[name]
+        field, unit = _ALIGNMENT_OPTIONS[name]
+        limit = MAX_ALIGNMENT_DEG if unit == "deg" else MAX_ALIGNMENT_MM
         try:
             value = float(text)
         except ValueError:
             _fail(f"--alignment {item!r}: {text!r} is not a number ({name} in {unit})")
         if not (math.isfinite(value) and abs(value) <= limit):
             _fail(f"--alignment {item!r}: {name} must lie within +-{limit:g} {unit}")
-        if block in out:
+        if field in values:
             _fail(f"--alignment {item!r}: {name} given twice")
-        out[block] = value * factor
-    return out
+        values[field] = value
+    return AlignmentOptions(**values).blocks() if values else {}
 
 
 def _stand_gait3d(mass: Optional[float], bmi: Optional[float], height: Optional[float],
@@ -70,24 +71,26 @@ def _stand_gait3d(mass: Optional[float], bmi: Optional[float], height: Optional[
         _fail(f"--max-iter {max_iter}: must be at least 1")
     blocks = _parse_alignment(alignment)
     from .model.osim.gait3d import Gait3D
+    from .study.subjects import HEIGHT_M
+    from .tasks.options.standing3d import BMI_KG_PER_M2, MASS_KG
     from .model.osim.standing import solve_standing
 
     model = Gait3D(prosthesis[0] if prosthesis else None)
     mass = model.model_mass_kg if mass is None else mass
-    if not (math.isfinite(mass) and _MASS_KG[0] <= mass <= _MASS_KG[1]):
-        _fail(f"--mass {mass:g}: must lie within {_MASS_KG[0]:g}..{_MASS_KG[1]:g} kg")
+    if not (math.isfinite(mass) and MASS_KG[0] <= mass <= MASS_KG[1]):
+        _fail(f"--mass {mass:g}: must lie within {MASS_KG[0]:g}..{MASS_KG[1]:g} kg")
     if height is not None:
-        if not (math.isfinite(height) and _HEIGHT_M[0] < height < _HEIGHT_M[1]):
-            _fail(f"--height {height:g}: must lie within {_HEIGHT_M[0]:g}..{_HEIGHT_M[1]:g} m")
+        if not (math.isfinite(height) and HEIGHT_M[0] < height < HEIGHT_M[1]):
+            _fail(f"--height {height:g}: must lie within {HEIGHT_M[0]:g}..{HEIGHT_M[1]:g} m")
         bmi = mass / height ** 2
     if bmi is None:
         bmi = mass / model.reference_height_m ** 2
-    if not (math.isfinite(bmi) and _BMI[0] <= bmi <= _BMI[1]):
-        _fail(f"--bmi {bmi:g}: must lie within {_BMI[0]:g}..{_BMI[1]:g} kg/m^2")
+    if not (math.isfinite(bmi) and BMI_KG_PER_M2[0] <= bmi <= BMI_KG_PER_M2[1]):
+        _fail(f"--bmi {bmi:g}: must lie within {BMI_KG_PER_M2[0]:g}..{BMI_KG_PER_M2[1]:g} kg/m^2")
     body_height = math.sqrt(mass / bmi)
-    if not _HEIGHT_M[0] < body_height < _HEIGHT_M[1]:
+    if not HEIGHT_M[0] < body_height < HEIGHT_M[1]:
         _fail(f"--bmi {bmi:g}: gives a height of {body_height:.3g} m (sqrt(mass / BMI)), outside "
-              f"{_HEIGHT_M[0]:g}..{_HEIGHT_M[1]:g} m")
+              f"{HEIGHT_M[0]:g}..{HEIGHT_M[1]:g} m")
     p = model.subject_parameters(mass, bmi, alignment=blocks)
     sol = solve_standing(model, p, max_iter=max_iter)
     deg = sol.posture_deg()
