@@ -17,9 +17,9 @@ from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim.elements import (Body, Constant, Coordinate, Frame, Joint, LinearFunction, OsimModel,
                                            Source, TransformAxis)
 from gaitstudy.model.osim.gait3d import HAMNER_PATH
+from opensim_fixture import load_reference
 
 HAMNER = Path(HAMNER_PATH)
-FIXTURE = Path(__file__).parent / "fixtures" / "hamner_opensim.npz"
 SRC = Source("test", 1)
 UNIT = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 G = 9.81
@@ -117,11 +117,7 @@ def hamner_functions(hamner):
 
 @pytest.fixture(scope="module")
 def reference():
-    if not FIXTURE.exists():
-        pytest.skip(f"OpenSim reference fixture {FIXTURE} is absent "
-                    "(tools/opensim_reference/make_hamner_fixture.py writes it)")
-    with np.load(FIXTURE, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+    return load_reference()
 
 
 def random_state(model, rng, speed=2.0, accel=10.0):

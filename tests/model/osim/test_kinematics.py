@@ -13,9 +13,9 @@ from gaitstudy.model.osim.elements import (Body, Constant, Coordinate, Frame, Jo
                                            OsimModel, SimmSpline, Source, TransformAxis)
 from gaitstudy.model.osim.functions import evaluate
 from gaitstudy.model.osim.gait3d import HAMNER_PATH
+from opensim_fixture import load_reference
 
 HAMNER = Path(HAMNER_PATH)
-FIXTURE = Path(__file__).parent / "fixtures" / "hamner_opensim.npz"
 SRC = Source("test", 1)
 UNIT = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
@@ -171,11 +171,7 @@ def hamner():
 
 @pytest.fixture(scope="module")
 def reference():
-    if not FIXTURE.exists():
-        pytest.skip(f"OpenSim reference fixture {FIXTURE} is absent "
-                    "(tools/opensim_reference/make_hamner_fixture.py writes it)")
-    with np.load(FIXTURE, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+    return load_reference()
 
 
 @pytest.fixture(scope="module")

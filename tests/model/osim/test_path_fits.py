@@ -14,9 +14,9 @@ from gaitstudy.model.osim import path_fits as pf
 from gaitstudy.model.osim import paths
 from gaitstudy.model.osim.reader import read_osim
 from gaitstudy.model.osim.gait3d import HAMNER_PATH
+from opensim_fixture import FIXTURE
 
 HAMNER = Path(HAMNER_PATH)
-FIXTURE = Path(__file__).parent / "fixtures" / "hamner_opensim.npz"
 
 pytestmark = pytest.mark.skipif(not HAMNER.is_file() or not FIXTURE.is_file(),
                                 reason="Hamner 2010 model or OpenSim fixture missing")
