@@ -1,6 +1,7 @@
 """Models read from OpenSim 4 files (.osim), chapter IV's 3D model.
 
   elements         the frozen dataclasses a model file is read into
+  arrays           per-entry parameter arrays (validated, read-only)
   reader           ``read_osim``, ``OsimFileError`` (file, line, element and name in every message)
   functions        Constant, LinearFunction and SimmSpline as OpenSim evaluates them
   kinematics       body poses, stations and velocities as CasADi expressions; welded coordinates

@@ -35,6 +35,7 @@ from typing import Iterable, Sequence
 import casadi as ca
 import numpy as np
 
+from gaitstudy.model.osim.arrays import per_entry
 from gaitstudy.model.osim.elements import Coordinate, OsimModel
 from gaitstudy.model.parameters import PassiveJointParameters
 from gaitstudy.model.passive import soft_positive
@@ -72,18 +73,11 @@ class PassiveParameters:
         if len(set(self.names)) != n:
             raise ValueError("coordinate names must be unique")
         for name in self._ARRAYS:
-            value = np.array(getattr(self, name), dtype=float).reshape(-1)
-            if value.size == 1 and n != 1:
-                value = np.full(n, value[0])
-            if value.size != n:
-                raise ValueError(f"passive parameter {name!r} needs {n} values, got {value.size}")
-            if not np.all(np.isfinite(value)):
-                raise ValueError(f"passive parameter {name!r} must be finite")
+            value = per_entry("passive", name, getattr(self, name), n)
             if name in ("k_quadratic", "k_linear", "damping") and np.any(value < 0):
                 raise ValueError(f"passive parameter {name!r} must be non-negative")
             if name == "transition" and np.any(value <= 0):
                 raise ValueError("passive parameter 'transition' must be positive")
-            value.setflags(write=False)
             object.__setattr__(self, name, value)
         if np.any(self.lower >= self.upper):
             bad = [self.names[i] for i in np.flatnonzero(self.lower >= self.upper)]

@@ -61,6 +61,7 @@ import casadi as ca
 import numpy as np
 
 from gaitstudy.model import muscles as planar
+from gaitstudy.model.osim.arrays import per_entry
 from gaitstudy.model.osim.elements import Muscle
 from gaitstudy.model.parameters import MuscleConstants
 
@@ -98,17 +99,9 @@ class PennatedMuscleParameters:
     def __post_init__(self) -> None:
         n = len(self.names)
         for name in self._ARRAYS:
-            value = np.array(getattr(self, name), dtype=float).reshape(-1)
-            if value.size == 1 and n != 1:
-                value = np.full(n, value[0])
-            if value.size != n:
-                raise ValueError(f"muscle parameter {name!r} needs {n} values, got {value.size}")
-            if not np.all(np.isfinite(value)):
-                raise ValueError(f"muscle parameter {name!r} must be finite")
-            positive = name != "pennation_opt_rad"
-            if positive and np.any(value <= 0):
+            value = per_entry("muscle", name, getattr(self, name), n)
+            if name != "pennation_opt_rad" and np.any(value <= 0):
                 raise ValueError(f"muscle parameter {name!r} must be positive")
-            value.setflags(write=False)
             object.__setattr__(self, name, value)
         if np.any(self.pennation_opt_rad < 0) or np.any(self.pennation_opt_rad >= np.pi / 2):
             raise ValueError("muscle parameter 'pennation_opt_rad' must lie in [0, pi/2)")
