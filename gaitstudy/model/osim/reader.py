@@ -2,6 +2,9 @@
 
 `read_osim(path)` returns an `OsimModel` or raises `OsimFileError`, whose message names the file,
 the line, the element (tag and name, and the named elements it sits in) and what is wrong.
+`read_osim(path, forces=False)` reads the skeleton and markers only: the ForceSet is not read (the
+model comes back without muscles), for kinematics of a model whose muscles this reader does not
+know (e.g. the joint centres of an inverse-kinematics result).
 
 What is read (units SI, as in the file):
 - Ground, gravity (m/s², OpenSim's default (0, -9.80665, 0) if absent);
@@ -28,8 +31,11 @@ makes the motion coupled only if no such axis came before it. So a coordinate is
 it drives no axis directly: knee_angle_r (rotation1 with slope 1, knee translations as SimmSplines
 of it) is rotational.
 
+MultiplierFunction (scale x function, as OpenSim's scale tool writes) is read as its inner function
+with scaled values (exact: Constant, LinearFunction and SimmSpline are linear in their values).
+
 Refused with an error, because reading past them would change the model: other joint types, other
-functions (e.g. MultiplierFunction, PiecewiseLinearFunction), every force other than
+functions (e.g. PiecewiseLinearFunction), every force other than
 Thelen2003Muscle (CoordinateActuator included: the study adds its own actuators), wrap objects and
 path wraps (not supported yet), constraints, contact geometry, components, prescribed coordinates,
 TransformAxis with more than one coordinate, Thelen2003Muscle settings other than OpenSim's
@@ -81,7 +87,7 @@ Element = etree._Element
 
 MIN_VERSION = 40000  # OpenSim 4.0; earlier documents are OpenSim 3 (or older) files
 AXIS_NAMES = ("rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3")
-FUNCTIONS = ("Constant", "LinearFunction", "SimmSpline")
+FUNCTIONS = ("Constant", "LinearFunction", "SimmSpline", "MultiplierFunction")
 JOINTS = ("CustomJoint", "WeldJoint")
 FORCES = ("Thelen2003Muscle",)
 PATH_POINTS = ("PathPoint", "ConditionalPathPoint", "MovingPathPoint")
@@ -315,8 +321,14 @@ def _function_property(path: str, el: Element, key: str) -> Function:
 
 
 def _read_function(path: str, el: Element) -> Function:
-    """Constant (value), LinearFunction (coefficients: slope intercept) or SimmSpline (knots x, y;
-    at least two, x strictly increasing)."""
+    """Constant (value), LinearFunction (coefficients: slope intercept), SimmSpline (knots x, y;
+    at least two, x strictly increasing) or MultiplierFunction (scale times one of these, which
+    OpenSim's scaling writes): read as the inner function with its values scaled, which is exact
+    because each of the three is linear in its values (a SimmSpline's coefficients are linear in y)."""
+    if el.tag == "MultiplierFunction":
+        props = _properties(path, el, ("function", "scale"))
+        inner = _function_property(path, _required(path, el, props, "function"), "function")
+        return _scaled(inner, _number(path, _required(path, el, props, "scale")))
     if el.tag == "Constant":
         props = _properties(path, el, ("value",))
         return Constant(_number(path, _required(path, el, props, "value")))
@@ -336,6 +348,15 @@ def _read_function(path: str, el: Element) -> Function:
             raise _error(path, props["x"], "knots not strictly increasing")
         return SimmSpline(x=x, y=y)
     raise _error(path, el, f"function type not supported (supported: {', '.join(FUNCTIONS)})")
+
+
+def _scaled(function: Function, scale: float) -> Function:
+    """scale x function, of the same type."""
+    if isinstance(function, Constant):
+        return Constant(function.value * scale)
+    if isinstance(function, LinearFunction):
+        return LinearFunction(slope=function.slope * scale, intercept=function.intercept * scale)
+    return SimmSpline(x=function.x, y=tuple(v * scale for v in function.y))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -727,8 +748,8 @@ def _check_units(path: str, props: dict[str, Element]) -> None:
         raise _error(path, props["force_units"], "only N is supported")
 
 
-def _read_model(path: str, el: Element) -> OsimModel:
-    """Bodies, then joints (which refer to bodies), then muscles and markers (refer to both)."""
+def _read_model(path: str, el: Element, forces: bool) -> OsimModel:
+    """Bodies, then joints (which refer to bodies), then muscles (if ``forces``) and markers."""
     props = _properties(
         path, el,
         ("defaults", "Ground", "gravity", "BodySet", "JointSet", "ForceSet", "MarkerSet",
@@ -767,7 +788,7 @@ def _read_model(path: str, el: Element) -> OsimModel:
     coordinates = {f"/jointset/{joint.name}/{c.name}": c.name for joint, _ in joints
                    for c in joint.coordinates}
 
-    force_els = _members(path, props["ForceSet"]) if "ForceSet" in props else []
+    force_els = _members(path, props["ForceSet"]) if forces and "ForceSet" in props else []
     muscles = [(_read_muscle(path, f, body_names, coordinates, defaults.get(f.tag)), f)
                for f in force_els]
     _unique(path, muscles, "muscle")
@@ -797,8 +818,9 @@ def _parse(path: str) -> Element:
             from None
 
 
-def read_osim(path: str | Path) -> OsimModel:
-    """Read an OpenSim 4 model file; raises OsimFileError (see the module docstring)."""
+def read_osim(path: str | Path, forces: bool = True) -> OsimModel:
+    """Read an OpenSim 4 model file (without its ForceSet unless ``forces``); raises OsimFileError
+    (see the module docstring)."""
     path = str(path)
     root = _parse(path)
     if root.tag != "OpenSimDocument":
@@ -813,4 +835,4 @@ def read_osim(path: str | Path) -> OsimModel:
     models = [child for child in _children(root) if child.tag == "Model"]
     if len(models) != 1:
         raise _error(path, root, f"expected one <Model>, found {len(models)}")
-    return _read_model(path, models[0])
+    return _read_model(path, models[0], forces)

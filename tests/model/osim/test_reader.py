@@ -239,11 +239,30 @@ def test_missing_body(tmp_path, text):
 def test_unknown_function(tmp_path, text):
     start = text.index('<SimmSpline name="function">')  # knee_r translation1
     end = text.index("</SimmSpline>", start)
-    bad = (text[:start] + '<MultiplierFunction name="function">' + text[start + 28:end]
-           + "</MultiplierFunction>" + text[end + 13:])
-    refused(tmp_path, bad, "<MultiplierFunction",
-            "<MultiplierFunction> in TransformAxis 'translation1' of CustomJoint 'knee_r'",
-            r"function type not supported \(supported: Constant, LinearFunction, SimmSpline\)")
+    bad = (text[:start] + '<PiecewiseLinearFunction name="function">' + text[start + 28:end]
+           + "</PiecewiseLinearFunction>" + text[end + 13:])
+    refused(tmp_path, bad, "<PiecewiseLinearFunction",
+            "<PiecewiseLinearFunction> in TransformAxis 'translation1' of CustomJoint 'knee_r'",
+            r"function type not supported \(supported: Constant, LinearFunction, SimmSpline, "
+            r"MultiplierFunction\)")
+
+
+def test_multiplier_function_is_its_scaled_inner_function(tmp_path, text, model):
+    """OpenSim's scale tool wraps joint functions in MultiplierFunction: the knee_r translation1
+    spline wrapped with scale 2 reads as the spline with doubled values (and nothing else changes)."""
+    start = text.index('<SimmSpline name="function">')  # knee_r translation1
+    end = text.index("</SimmSpline>", start) + len("</SimmSpline>")
+    spline = text[start:end].replace(' name="function"', "")
+    wrapped = (text[:start] + '<MultiplierFunction name="function"><function>' + spline
+               + "</function><scale>2</scale></MultiplierFunction>" + text[end:])
+    plain = {j.name: j for j in model.joints}
+    scaled = {j.name: j for j in read_osim(write(tmp_path, wrapped)).joints}
+    before = next(a for a in plain["knee_r"].axes if a.name == "translation1").function
+    after = next(a for a in scaled["knee_r"].axes if a.name == "translation1").function
+    assert after.x == before.x
+    assert after.y == tuple(2 * v for v in before.y) and any(v != 0 for v in before.y)
+    assert {n: j.axes for n, j in scaled.items() if n != "knee_r"} == {n: j.axes for n, j in plain.items()
+                                                                      if n != "knee_r"}
 
 
 @pytest.mark.parametrize("value, what", [
@@ -440,10 +459,13 @@ def test_missing_file(tmp_path):
 
 
 @pytest.mark.skipif(not GAIT2392.exists(), reason="shared Gait2392 model not present")
-def test_gait2392_is_refused():
-    """Gait2392 as scaled for subject01: its scaled joints use MultiplierFunction (and its muscles
-    are Millard2012EquilibriumMuscle)."""
+def test_gait2392_muscles_are_refused_and_its_skeleton_is_read():
+    """Gait2392 as scaled for subject01: its muscles are Millard2012EquilibriumMuscle (refused); without
+    the ForceSet its 12 joints (scaled with MultiplierFunction) and 39 markers are read."""
     with pytest.raises(OsimFileError, match=(
-            r"subject01.osim line 949: <MultiplierFunction> in TransformAxis 'translation1' of"
-            r" CustomJoint 'hip_r': function type not supported")):
+            r"subject01.osim line 2453: <Millard2012EquilibriumMuscle> 'glut_med1_r': force type not"
+            r" supported")):
         read_osim(GAIT2392)
+    skeleton = read_osim(GAIT2392, forces=False)
+    assert skeleton.muscles == () and len(skeleton.markers) == 39
+    assert [j.name for j in skeleton.joints][:4] == ["ground_pelvis", "hip_r", "knee_r", "ankle_r"]
