@@ -302,28 +302,44 @@ def peak_joint_velocity(sol: Solution) -> dict[str, float]:
     return {"peak_joint_velocity_rad_per_s": float(np.abs(sol.signals["joint_velocities"]).max())}
 
 
+def cycle_metabolic_summaries(signals: dict, model_p, mass_kg: float, step_s: float,
+                              speed_m_per_s: float) -> dict[str, metabolics.MetabolicSummary]:
+    """Per model (the six muscle models of appendix A and Kim & Roberts) the summary of one cycle:
+    mean rate (W/kg, without basal rate), cost of transport (J/kg/m, eq 5.1) and its hip, knee and
+    ankle shares (figure 29: muscles spanning several joints split by the ratio of their moment arms;
+    Kim's joints by name), by the rectangle rule over the collocation points of step ``step_s``.
+
+    ``signals`` (rows, points): controls, activations, lce_m, vce_m_per_s, ce_forces, force_length
+    (16 muscles) and joint_moments, joint_velocities (layout.JOINTS).  Muscle properties come from the
+    model vector p (subject factors; muscles removed by a prosthesis have Fmax 0 and are left out);
+    fast-twitch fractions from Table I.
+    """
+    props, present = metabolic_properties(model_p)
+    columns = {k: signals[v][present].T for k, v in (("u", "controls"), ("a", "activations"),
+                                                       ("lce", "lce_m"), ("vce", "vce_m_per_s"),
+                                                       ("fce", "ce_forces"), ("fl", "force_length"))}
+    sample = metabolics.MuscleSample(**columns)
+    joints = {g: np.array([name.startswith(g) for name in layout.JOINTS], dtype=float)
+              for g in ("hip", "knee", "ankle")}
+    out = {}
+    for name in metabolics.MUSCLE_MODELS:
+        out[name] = metabolics.summarize(metabolics.energy_rate(name, sample, props), mass_kg,
+                                         names=props.names, dt=step_s, speed=speed_m_per_s)
+    kim = metabolics.original.kim(signals["joint_moments"].T, signals["joint_velocities"].T)
+    out["kim"] = metabolics.summarize(kim, mass_kg, names=layout.JOINTS, dt=step_s, speed=speed_m_per_s,
+                                      groups=joints)
+    return out
+
+
 def metabolic_costs(sol: Solution) -> dict[str, float]:
     """Metabolic rate (W/kg) and cost of transport (J/kg/m) of every original model (appendix A),
-    without basal rate, from the signals at the collocation points (rectangle rule over the cycle).
-
-    Muscle properties come from the solution's model vector p (subject factors; muscles removed by a
-    prosthesis have Fmax 0 and are left out); fast-twitch fractions from Table I.  Kim & Roberts uses the
-    joint moments and angular velocities.
-    """
+    without basal rate, from the signals at the collocation points (:func:`cycle_metabolic_summaries`)."""
     if "activations" not in sol.signals:
         return {}
-    props, present = metabolic_properties(sol.model_p)
-    s = sol.signals
-    columns = {k: s[v][present].T for k, v in (("u", "controls"), ("a", "activations"), ("lce", "lce_m"),
-                                                 ("vce", "vce_m_per_s"), ("fce", "ce_forces"),
-                                                 ("fl", "force_length"))}
-    sample = metabolics.MuscleSample(**columns)
-    mass = sol.model["mass_kg"]
-    rates = {name: metabolics.energy_rate(name, sample, props) for name in metabolics.MUSCLE_MODELS}
-    rates["kim"] = metabolics.original.kim(s["joint_moments"].T, s["joint_velocities"].T)
+    summaries = cycle_metabolic_summaries(sol.signals, sol.model_p, sol.model["mass_kg"], sol.step_s,
+                                          sol.speed_m_per_s)
     out = {}
-    for name, rate in rates.items():
-        summary = metabolics.summarize(rate, mass, dt=sol.step_s, speed=sol.speed_m_per_s, groups={})
+    for name, summary in summaries.items():
         out[f"metabolic_rate_{name}_w_per_kg"] = summary.total
         out[f"cost_of_transport_{name}_j_per_kg_m"] = summary.cost_of_transport
     return out
