@@ -81,6 +81,16 @@ def plates_from_mot(df: pd.DataFrame, *, file: str | Path | None = None,
     return ForcePlateData(rate_hz=rate, time_s=time_s, plates=tuple(plates))
 
 
+def plates_to_mot(plates: ForcePlateData) -> pd.DataFrame:
+    """The OpenSim GRF table of ``plates`` (inverse of :func:`plates_from_mot`): plate ``name`` has the
+    columns ``name_force_vx`` ... ``name_torque_z``; write it with ``sto.write_sto``."""
+    table = {"time": plates.time_s}
+    for plate in plates.plates:
+        values = np.column_stack([plate.force_n, plate.cop_m, plate.free_moment_nm])
+        table.update({f"{plate.name}_{suffix}": values[:, k] for k, suffix in enumerate(MOT_SUFFIXES)})
+    return pd.DataFrame(table)
+
+
 def plate_axes(corners_m: np.ndarray) -> np.ndarray:
     """The rotation from plate to lab frame (columns: plate x, y, z in the lab) from the (4, 3)
     corners, numbered by quadrant as in the C3D standard."""

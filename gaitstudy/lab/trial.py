@@ -13,11 +13,17 @@ Force plates come from the C3D's analog channels or an OpenSim GRF .mot; ``plate
 each foot stands on.  With ``filter_forces`` the sagittal force (Fx, Fy) and its moment about the
 lab origin, x_cop Fy − y_cop Fx, are filtered with the same filter (the COP is recomputed from
 them), so that kinematics and kinetics keep the same bandwidth; without it they are used as
-measured.  A sample with a vertical force below ``contact_threshold_n`` counts as unloaded (zero
-force).  Forces are interpolated linearly onto the kinematic samples.
+measured.  Forces act over the whole trial as measured (no threshold: a plate's noise or drift in
+swing enters the moments; 20 N cut off at heel strike would be some 20 N m at the hip);
+``contact_threshold_n`` only marks the gait events and where the centre of pressure must be known.
+Forces are interpolated linearly onto the kinematic samples.
 
-Joint moments by Winter's bottom-up method (inverse_dynamics) with Winter's segment table scaled by
-the subject's mass (anthropometry) and segment lengths from the data; gait events (heel strikes)
+Joint moments by Winter's bottom-up method (inverse_dynamics) with ``segments: winter``: Winter's
+segment table scaled by the subject's mass (anthropometry), segment lengths from the data, the foot
+from ankle to toe marker; or ``segments: gait2d``: the planar model's own segments scaled to the
+subject's height and mass (model.scaling: thigh and shank as Winter's with the model's lengths, the
+foot's centre of mass placed in the foot frame whose x axis runs from the heel to the toe contact
+point; markers path only), the body a synthetic trial of the model walks with.  Gait events (heel strikes)
 from each foot's plate; cycles resampled to 100 points and both sides averaged (cycles).
 All angles in rad and moments in N m in the planar model's conventions (hip flexion, knee
 extension, ankle dorsiflexion positive).
@@ -34,7 +40,8 @@ import numpy as np
 from ..model import layout
 from ..ocp.muscle_states import MeasuredCycle
 from . import cycles as cycle_cuts
-from .anthropometry import winter_segment
+from ..model.scaling import scale_body
+from .anthropometry import SegmentInertia, winter_segment
 from .c3d import read_c3d
 from .errors import LabDataError
 from .events import foot_events
@@ -42,7 +49,7 @@ from .filtering import butterworth_dual_pass, derivative, filter_markers
 from .forceplates import plates_from_mot
 from .inverse_dynamics import leg_inverse_dynamics, segment_motion
 from .model_kinematics import joint_centres
-from .planar_kinematics import LANDMARKS, leg_kinematics, project_sagittal
+from .planar_kinematics import LANDMARKS, leg_kinematics, project_sagittal, segment_angle
 from .records import ForcePlateData, MarkerData
 from .sto import read_sto
 from .trc import read_trc
@@ -61,6 +68,7 @@ class TrialSource:
 
     name: str
     mass_kg: float
+    height_m: float
     plates: Mapping[str, str]
     markers: Optional[Path] = None
     forces: Optional[Path] = None
@@ -73,6 +81,7 @@ class TrialSource:
     max_gap_s: float = 0.1
     filter_forces: bool = True
     contact_threshold_n: float = 20.0
+    segments: str = "winter"
     gravity_m_per_s2: float = 9.81
 
 
@@ -203,6 +212,33 @@ def _sagittal_load(source: TrialSource, plates: ForcePlateData, side: str):
     return signals, ground
 
 
+def _leg_segments(source: TrialSource, points: dict, rate: float, side: str):
+    """segment_motion of foot (ankle -> toe), shank (knee -> ankle), thigh (hip -> knee) with the
+    segment parameters ``source.segments`` names (module docstring)."""
+    lines = {"foot": ("ankle", "toe"), "shank": ("knee", "ankle"), "thigh": ("hip", "knee")}
+    if source.segments == "winter":
+        return tuple(segment_motion(points[a], points[b], winter_segment(name, source.mass_kg), rate,
+                                    name=f"{name}_{side}") for name, (a, b) in lines.items())
+    if "heel" not in points:
+        raise _fail(source, source.kinematics, "segments", "gait2d segments need the heel marker "
+                                                           "(the markers path)")
+    body = scale_body(source.height_m, source.mass_kg)
+    out = []
+    for name, (a, b) in lines.items():
+        seg = getattr(body, name)
+        inertia = SegmentInertia(seg.mass_kg, -seg.com_y_m / seg.length_m,
+                                 float(np.sqrt(seg.inertia_kgm2 / seg.mass_kg)) / seg.length_m)
+        com = None
+        if name == "foot":  # the foot frame: origin at the ankle, x axis along heel -> toe
+            local = np.arctan2(body.toe_y_m - body.heel_y_m, body.toe_x_m - body.heel_x_m)
+            phi = segment_angle(points["heel"], points["toe"]) - local
+            com = points["ankle"] + np.column_stack([np.cos(phi) * seg.com_x_m - np.sin(phi) * seg.com_y_m,
+                                                     np.sin(phi) * seg.com_x_m + np.cos(phi) * seg.com_y_m])
+        out.append(segment_motion(points[a], points[b], inertia, rate, com=com, length_m=seg.length_m,
+                                  name=f"{name}_{side}"))
+    return tuple(out)
+
+
 def trial_dynamics(source: TrialSource) -> TrialDynamics:
     """Angles, velocities and Winter's joint moments of both sides over the trial (module docstring);
     LabDataError (with file, field and trial) for bad data."""
@@ -223,18 +259,19 @@ def trial_dynamics(source: TrialSource) -> TrialDynamics:
         raise _fail(source, source.forces or source.markers, "time",
                     "the force plates do not cover the kinematic samples")
     sides, strikes = {}, {}
-    segments = {name: winter_segment(name, source.mass_kg) for name in ("foot", "shank", "thigh")}
     for s in SIDES:
         loads, ground = _sagittal_load(source, plates, s)
         resampled = np.column_stack([np.interp(time[inside], plates.time_s, loads[:, k]) for k in range(3)])
-        loaded = resampled[:, 1] > source.contact_threshold_n
-        grf = np.where(loaded[:, None], resampled[:, :2], 0.0)
-        cop_x = np.where(loaded, (resampled[:, 2] + ground * resampled[:, 0]) / np.where(loaded, resampled[:, 1], 1.0), 0.0)
+        grf = resampled[:, :2]
+        # x_cop enters the moments only as x_cop F_y, which equals the moment about the origin plus
+        # ground F_x for any F_y != 0; no threshold is needed (or wanted: 20 N at the heel is 20 N m
+        # at the hip)
+        vertical = grf[:, 1]
+        pushes = np.abs(vertical) > 1e-9
+        cop_x = np.where(pushes, (resampled[:, 2] + ground * resampled[:, 0]) / np.where(pushes, vertical, 1.0), 0.0)
         points = {k: v[inside] for k, v in landmarks[s].items()}
         try:
-            foot = segment_motion(points["ankle"], points["toe"], segments["foot"], rate, name=f"foot_{s}")
-            shank = segment_motion(points["knee"], points["ankle"], segments["shank"], rate, name=f"shank_{s}")
-            thigh = segment_motion(points["hip"], points["knee"], segments["thigh"], rate, name=f"thigh_{s}")
+            foot, shank, thigh = _leg_segments(source, points, rate, s)
             loads_id = leg_inverse_dynamics(foot, shank, thigh, grf, cop_x, cop_y=ground,
                                             gravity_m_per_s2=source.gravity_m_per_s2)
             events = foot_events(loads[:, 1], plates.rate_hz,

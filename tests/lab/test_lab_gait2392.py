@@ -12,6 +12,7 @@ from gaitstudy.lab.trial import TrialSource, trial_dynamics
 
 EXAMPLES = Path("/work/shared/models/gait2392_walk")
 MASS_KG = 72.6  # the sum of the model's body masses
+HEIGHT_M = 1.80  # not stated with the data; Winter's segments (the default) do not use it
 OPENSIM_COLUMNS = {"hip": "hip_flexion_r_moment", "knee": "knee_angle_r_moment",
                    "ankle": "ankle_angle_r_moment"}
 MAX_RMS_NM_PER_KG = 0.1
@@ -31,7 +32,7 @@ def _example(name):
 
 @pytest.fixture(scope="module", params=[True, False], ids=["filtered_forces", "raw_forces"])
 def dynamics(request):
-    source = TrialSource(name="subject01_walk1", mass_kg=MASS_KG, plates={"r": "ground", "l": "1_ground"},
+    source = TrialSource(name="subject01_walk1", mass_kg=MASS_KG, height_m=HEIGHT_M, plates={"r": "ground", "l": "1_ground"},
                          kinematics=_example("subject01_walk1_ik.mot"), model=_example("subject01.osim"),
                          forces=_example("subject01_walk1_grf.mot"), forward="+X", up="+Y",
                          filter_forces=request.param)
