@@ -300,7 +300,8 @@ class TrialCycle:
 
 def average_cycle(source: TrialSource, dynamics: TrialDynamics, speed_m_per_s: float,
                   n_points: int = cycle_cuts.N_POINTS) -> TrialCycle:
-    """Cycles from heel strike to heel strike of each foot, resampled and averaged over both sides."""
+    """Cycles from heel strike to heel strike of each foot, resampled and averaged over both sides; a
+    cycle touching an unfilled gap of one of its side's markers is refused (the other side's stay)."""
     per_side, skipped = {}, []
     for s in SIDES:
         side = dynamics.sides[s]
@@ -308,9 +309,11 @@ def average_cycle(source: TrialSource, dynamics: TrialDynamics, speed_m_per_s: f
                    **{f"velocity_{j}": side.velocities[j] for j in JOINTS},
                    **{f"moment_{j}": side.moments[j] for j in JOINTS},
                    "grf_x": side.grf[:, 0], "grf_y": side.grf[:, 1]}
+        own = {source.marker_names.get(f"{lm}_{s}") for lm in LANDMARKS}  # a gap refuses its side only
+        gaps = {marker: spans for marker, spans in dynamics.long_gaps.items() if marker in own}
         try:
             cut = cycle_cuts.cut_cycles(dynamics.time_s, dynamics.heel_strikes_s[s], signals,
-                                        long_gaps=dynamics.long_gaps, n_points=n_points)
+                                        long_gaps=gaps, n_points=n_points)
         except LabDataError as exc:
             raise _with_trial(exc, source, source.forces or source.markers) from None
         per_side[s] = cut.cycles

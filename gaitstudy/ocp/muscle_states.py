@@ -70,7 +70,8 @@ class MuscleStates:
     """The solve's outcome: status/success/iterations/wall time/objective (mean Σa²); U, A, LCE
     (16, N: stimulation, activation, l_CE in Lceopt); ``signals``: the model outputs at the points
     (ce_forces, force_length, lce_m, vce_m_per_s, activations, muscle_forces, joint_moments) and
-    ``controls`` (u), each (rows, N); ``moment_error_nm`` the largest |model moment − M_winter|."""
+    ``controls`` (u), each (rows, N); ``moment_error_nm`` the largest |model moment − M_winter|;
+    ``build_time_s`` the time to build the NLP and its solver, ``wall_time_s`` IPOPT's."""
 
     status: str
     success: bool
@@ -83,6 +84,7 @@ class MuscleStates:
     signals: dict
     moment_error_nm: float
     step_s: float
+    build_time_s: float
 
 
 def _states(cycle: MeasuredCycle, lce, act):
@@ -109,7 +111,9 @@ def _muscle_moments(model: Gait2D, forces, p):
 
 
 def guess_states(model: Gait2D, cycle: MeasuredCycle) -> tuple[np.ndarray, np.ndarray]:
-    """(l_CE, a) of the initial guess: slack tendons in the measured pose, a = GUESS_ACTIVATION."""
+    """(l_CE, a) of the initial guess: slack tendons in the measured pose, a = GUESS_ACTIVATION.
+    (A static optimisation of the forces at each point as the guess, measured on the round-trip
+    gait, took more iterations and twice ended infeasible.)"""
     x = np.asarray(_states(cycle, np.ones((layout.NM, cycle.nodes)), np.zeros((layout.NM, cycle.nodes))))
     lce = np.column_stack([model.slack_fibre_lengths(x[:, k]) for k in range(cycle.nodes)])
     return lce, np.full_like(lce, GUESS_ACTIVATION)
@@ -123,6 +127,7 @@ def solve_muscle_states(model: Gait2D, cycle: MeasuredCycle, settings: SolverSet
         raise ValueError("muscle states need the muscle-driven model")
     n, nm = cycle.nodes, layout.NM
     h = cycle.duration_s / n
+    built = time.perf_counter()
     mass = model.params.body.total_mass_kg
     lce, act, u = (ca.MX.sym(name, nm, n) for name in ("lce", "a", "u"))
     x = _states(cycle, lce, act)
@@ -139,6 +144,7 @@ def solve_muscle_states(model: Gait2D, cycle: MeasuredCycle, settings: SolverSet
     objective = ca.sumsqr(act) / n
     solver = ca.nlpsol("muscle_states", "ipopt", {"x": w, "f": objective, "g": g},
                        {**settings.ipopt_options(), "expand": True})
+    build = time.perf_counter() - built
     lce0, act0 = guess_states(model, cycle)
     u_lo, u_hi = model.control_bounds()
     lbw = np.concatenate([np.full(nm * n, LCE_BOUNDS[0]), np.zeros(nm * n), np.tile(u_lo, n)])
@@ -157,7 +163,8 @@ def solve_muscle_states(model: Gait2D, cycle: MeasuredCycle, settings: SolverSet
     return MuscleStates(status=stats["return_status"], success=bool(stats["success"]),
                         iterations=int(stats["iter_count"]), wall_time_s=wall, objective=float(res["f"]),
                         U=U, A=A, LCE=LCE, signals=signals,
-                        moment_error_nm=float(np.abs(values[-1] - cycle.moments_nm).max()), step_s=h)
+                        moment_error_nm=float(np.abs(values[-1] - cycle.moments_nm).max()), step_s=h,
+                        build_time_s=build)
 
 
 #: Model outputs kept as signals of the solution (the metabolic models read them, outcomes.py).

@@ -250,10 +250,21 @@ def _resolve_presets(study: Study, condition: Condition, study_dir: Path) -> dic
         raise study.error(loc, f"{message} (condition {condition.label})") from None
 
 
+def _resolve_data_folder(options: dict, study_dir: Path) -> dict:
+    """A relative ``data_folder`` option (the lab_trial task's) made absolute against the study file's
+    folder, so the job reads the same files from wherever it runs."""
+    folder = options.get("data_folder")
+    if isinstance(folder, str) and not Path(folder).is_absolute():
+        return {**options, "data_folder": str((study_dir / folder).resolve())}
+    return options
+
+
 def expand(study: Study, study_dir: Path = Path(".")) -> list[Job]:
-    """All jobs in an order where each job's guess comes first (presets resolved from study_dir)."""
+    """All jobs in an order where each job's guess comes first (presets resolved from study_dir, a
+    relative data_folder made absolute against it)."""
     study.after_load()
-    resolved = [_resolve_presets(study, c, study_dir) for c in conditions(study)]
+    resolved = [_resolve_data_folder(_resolve_presets(study, c, study_dir), study_dir)
+                for c in conditions(study)]
     jobs: list[Job] = []
     replicates = range(1, study.replicates + 1) if study.replicates > 1 else (None,)
     for subject in subjects_of(study):

@@ -93,7 +93,7 @@ from .subjects import HEIGHT_M, MASS_KG
 
 #: The task names of gaitstudy.tasks.TASKS, spelt here so the schema (and the report) import no task
 #: code; tests/study/test_schema.py checks that they agree.
-TASKS = ("gait", "noisy_gait", "reaching", "pendulum_swingup", "muscle_pendulum", "standing3d")
+TASKS = ("gait", "noisy_gait", "reaching", "pendulum_swingup", "muscle_pendulum", "standing3d", "lab_trial")
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MAX_VALUES = 10_000
 MAX_JOBS = 100_000
