@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import re
+from importlib import resources
 import subprocess
 import sys
 import types
@@ -28,6 +29,16 @@ from gaitstudy.tasks import TASKS
 VALUES = (-1, 0, 5e-324, 1e-300, 1e300, 2 ** 63)
 #: A key and a valid entry of each options mapping keyed by free names (a new one must be added here).
 KEYS = {("problem", "bounds"): ("q_trunk", [-1.0, 1.0])}
+#: Options a task cannot do without (lab_trial: a trial of the bundled lab example), under the swept value.
+EXAMPLE = Path(str(resources.files("gaitstudy") / "data" / "lab_example"))
+REQUIRED = {"lab_trial": {
+    "data_folder": str(EXAMPLE),
+    "trial": {"subject": "S03", "height_m": 1.8, "mass_kg": 75.0, "speed_m_per_s": 1.3, "markers": "S03/normal.c3d",
+              "gas": "S03/normal_gas.csv", "rest_gas": "S03/rest_gas.csv", "plates": {"r": "plate1", "l": "plate2"},
+              "axes": {"forward": "+X", "up": "+Z"},
+              "marker_names": {f"{lm}_{s}": f"{s.upper()}.{name}" for s in "rl" for lm, name in (
+                  ("shoulder", "Shoulder"), ("hip", "Trochanter"), ("knee", "Knee"), ("ankle", "Ankle"),
+                  ("heel", "Heel"), ("toe", "MT5"))}}}}
 NAME = {"name": "boundary"}
 #: Valid study files that hold every numeric field of the schema (a field is set in the first holding its parent).
 BASES = (
@@ -88,9 +99,14 @@ def _set(doc, path: tuple, value, defaults) -> None:
     doc[path[-1]] = value
 
 
+def _required(task: str) -> dict:
+    """A copy of the options ``task`` cannot do without (REQUIRED), the base every swept value goes into."""
+    return copy.deepcopy(REQUIRED.get(task, {}))
+
+
 def _defaults(task: str) -> dict:
-    """The task's default options (as JSON data) with the KEYS entries added."""
-    data = TASKS[task].options().model_dump(mode="json")
+    """The task's default options (as JSON data; REQUIRED ones as given) with the KEYS entries added."""
+    data = TASKS[task].options.model_validate(_required(task)).model_dump(mode="json")
     for path, (key, sample) in KEYS.items():
         if isinstance(_get(data, path), dict):
             _get(data, path)[key] = sample
@@ -160,7 +176,7 @@ def test_the_sweep_files_are_valid_with_valid_values(tmp_path):
     for task, leaf in OPTION_CASES:
         value = _get(_defaults(task), leaf)
         if isinstance(value, (int, float)) and not isinstance(value, bool):
-            options: dict = {}
+            options = _required(task)
             _set(options, leaf, value, _defaults(task))
             result = validate(write_study(tmp_path, _option_study(task, options))[0])
             assert result.exit_code == 0, (task, leaf, result.output)
@@ -181,7 +197,7 @@ def test_study_field_at_its_boundaries(leaf, tmp_path):
 def test_option_at_its_boundaries(task, leaf, tmp_path):
     defaults = _defaults(task)
     for value in VALUES:
-        options: dict = {}
+        options = _required(task)
         _set(options, leaf, value, defaults)
         path, lines = write_study(tmp_path, _option_study(task, options))
         check(validate(path), path, lines["options"], ("options",) + leaf)
