@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
-from . import gait, model, runner, stochastic
+from . import gait, lab, model, runner, stochastic
 
-BENCHMARKS = {"model": model.run, "gait": gait.run, "runner": runner.run, "stochastic": stochastic.run}
+BENCHMARKS = {"model": model.run, "gait": gait.run, "runner": runner.run, "stochastic": stochastic.run,
+              "lab": lab.run}

@@ -34,6 +34,8 @@ from gaitstudy import __version__
 from . import figures, tables
 from . import statistics as st
 from .against import OBJECTIVE_RTOL, Against, against
+from .lab_trials import trial_costs
+from .metabolic_comparison import write_report as write_comparison
 from .robustness import Robustness, robustness
 from .mot import write_mot
 from .series import load_series, series_figure
@@ -191,6 +193,10 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
     doc.table(unfinished_jobs(results), "unfinished_jobs")
     doc.notes([f"job {j} left out: damaged result ({problem})" for j, problem in results.damaged.items()]
               + [f"job folder {j} is not listed in study.json (ignored)" for j in results.ignored_jobs])
+    if task == "lab_trial":  # its conditions are trials, not treatments: Table V instead of Table IV
+        _metabolic_models_section(doc, results, root)
+        (root / "report.md").write_text("\n".join(doc.lines).rstrip() + "\n")
+        return
 
     tests = tables.hypothesis_tests(analysis)
 
@@ -302,6 +308,34 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
                 doc.add(f"- {condition}: [{path.name}](motion/{path.name})")
         doc.add("")
     (root / "report.md").write_text("\n".join(doc.lines).rstrip() + "\n")
+
+
+def _metabolic_models_section(doc: _Doc, results: StudyResults, root: Path) -> None:
+    """Table V and figures 29-31 of a lab_trial study (section 5.2), files in ``metabolic/``."""
+    costs, notes = trial_costs(results)
+    doc.add("## Metabolic models against measured cost (section 5.2)", "",
+            "Calculated cost of transport (eq 5.1) of each model from the muscle states of each trial "
+            "against the measured cost (eqs 5.11-5.12); per-trial values in tables/trials.csv.", "")
+    doc.notes(notes)
+    per_trial = costs[costs["joint"] == "total"].pivot_table(
+        index=["subject", "trial", "trial_type", "measured_j_per_kg_m"], columns="model",
+        values="calculated_j_per_kg_m", dropna=False).reset_index()
+    doc.table(per_trial, "trials")
+    if costs.empty:
+        doc.add("- Table V and figures 29-31 not made: no successful trial", "")
+        return
+    try:
+        paths = {p.name: p for p in write_comparison(costs, root / "metabolic")}
+    except ValueError as exc:  # e.g. fewer than two subjects with two measured trials
+        doc.add(f"- Table V and figures 29-31 not made: {exc}", "")
+        return
+    doc.add("### Table V: repeated-measures correlation of calculated and measured cost", "",
+            paths["table_v.md"].read_text(), "",
+            "Files: " + ", ".join(f"[{name}](metabolic/{name})" for name in paths if not name.endswith(".png")), "")
+    for stem, title in (("figure_29", "Calculated cost per joint and model (figure 29)"),
+                        ("figure_30", "Measured minus calculated cost with 95 % CI (figure 30)"),
+                        ("figure_31", "Repeated-measures correlation per model (figure 31)")):
+        doc.add(f"### {title}", "", f"![{title}](metabolic/{stem}.png)", "")
 
 
 def _robustness_section(doc: _Doc, robust: Robustness) -> None:
