@@ -24,10 +24,12 @@ Interface
   excluded by default.
 * :func:`soleus_table` - the soleus verification of section 5.2.2 / figure 26.
 
-Model names: "umberger", "bhargava", "houdijk", "lichtwark", "minetti", "margaria"; "kim" is
-joint based (separate functions).
+Model names (``MODELS``, from the casadi-free gaitstudy.metabolic_names): "umberger", "bhargava",
+"houdijk", "lichtwark", "minetti", "margaria" (``MUSCLE_MODELS``, the order of ``original.MODELS``);
+"kim" is joint based (separate functions).
 """
 
+from ..metabolic_names import MODELS, MUSCLE_MODELS
 from . import original, smooth, totals, verification
 from .properties import (
     GAIT_MODEL_MUSCLES,
@@ -52,9 +54,6 @@ from .totals import (
     summarize,
 )
 from .verification import soleus_table
-
-MUSCLE_MODELS = tuple(original.MODELS)
-MODELS = MUSCLE_MODELS + ("kim",)
 
 
 def energy_rate(model: str, sample: MuscleSample, props: MuscleProperties, *,

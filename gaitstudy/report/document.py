@@ -317,9 +317,10 @@ def _metabolic_models_section(doc: _Doc, results: StudyResults, root: Path) -> N
             "Calculated cost of transport (eq 5.1) of each model from the muscle states of each trial "
             "against the measured cost (eqs 5.11-5.12); per-trial values in tables/trials.csv.", "")
     doc.notes(notes)
-    per_trial = costs[costs["joint"] == "total"].pivot_table(
-        index=["subject", "trial", "trial_type", "measured_j_per_kg_m"], columns="model",
-        values="calculated_j_per_kg_m", dropna=False).reset_index()
+    totals = costs[costs["joint"] == "total"]
+    keys = ["subject", "trial", "trial_type", "measured_j_per_kg_m"]
+    per_trial = totals[keys].drop_duplicates("trial").merge(
+        totals.pivot(index="trial", columns="model", values="calculated_j_per_kg_m").reset_index(), on="trial")
     doc.table(per_trial, "trials")
     if costs.empty:
         doc.add("- Table V and figures 29-31 not made: no successful trial", "")

@@ -13,7 +13,7 @@ import math
 
 import pandas as pd
 
-from ..metabolics import MODELS
+from ..metabolic_names import MODELS
 from .metabolic_comparison import CALCULATED, COLUMNS, JOINTS, MEASURED, TOTAL
 from .results import StudyResults
 

@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ..metabolics import MODELS
+from ..metabolic_names import MODELS
 from ..runner.store import write_atomic
 from .figures import DPI, _new_figure
 from .rmcorr import rmcorr

@@ -140,3 +140,10 @@ def test_joint_groups_split_biarticular_by_moment_arm():
     s = summarize(rates, 75.0, dt=0.1, names=props.names, speed=1.0)
     assert sum(s.groups.values()) == pytest.approx(s.total)
     assert s.groups["hip"] == pytest.approx(2 * (1 + 1 + 7.2 / 10.6 + 3.4 / 8.4))
+
+
+def test_the_casadi_free_model_names_are_the_models_in_their_order():
+    from gaitstudy import metabolic_names, metabolics
+
+    assert metabolic_names.MUSCLE_MODELS == tuple(metabolics.original.MODELS)
+    assert metabolic_names.MODELS == metabolic_names.MUSCLE_MODELS + ("kim",)

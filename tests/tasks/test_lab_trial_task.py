@@ -14,6 +14,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
@@ -142,6 +143,22 @@ def test_every_model_has_a_cost_and_its_joint_shares_add_up(solved):
         assert sum(shares) == pytest.approx(total, rel=1e-9), model
         rate = outcomes[f"metabolic_rate_{model}_w_per_kg"]
         assert rate == pytest.approx(total * outcomes["speed_m_per_s"], rel=1e-9), model
+
+
+def test_the_report_lists_the_trial_and_says_why_table_v_needs_more(solved, folder):
+    """One trial gives the per-trial table; Table V needs two subjects with two measured trials each."""
+    summary, _ = solved
+    result = CliRunner().invoke(app, ["report", str(folder[0] / "out" / "lab_good")])
+    assert result.exit_code == 0, result.output
+    report = folder[0] / "out" / "lab_good" / "report"
+    text = (report / "report.md").read_text()
+    assert "## Metabolic models against measured cost (section 5.2)" in text
+    assert "Table V and figures 29-31 not made:" in text and "Table IV" not in text
+    trials = pd.read_csv(report / "tables" / "trials.csv")
+    assert len(trials) == 1 and trials.loc[0, "subject"] == "S01"
+    assert trials.loc[0, "measured_j_per_kg_m"] == pytest.approx(summary["outcomes"]["measured_cost_j_per_kg_m"])
+    for model in MODELS:
+        assert trials.loc[0, model] == pytest.approx(summary["outcomes"][f"cost_of_transport_{model}_j_per_kg_m"])
 
 
 def test_the_measured_cost_is_eq_5_12_of_the_gas_values(solved):

@@ -23,10 +23,12 @@ from gaitstudy.tasks.options.noisy_gait import NoisyGaitOptions
 from gaitstudy.tasks.options.pendulum import MuscleOptions, SwingupOptions
 from gaitstudy.tasks.options.reaching import ReachingOptions
 from gaitstudy.tasks.options.standing3d import Standing3DOptions
+from gaitstudy.tasks.options.lab_trial import LabTrialOptions
 
 STUDIES = sorted(Path(__file__).resolve().parents[2].joinpath("studies").glob("*.yaml"))
 MODELS = {"gait": GaitOptions, "noisy_gait": NoisyGaitOptions, "reaching": ReachingOptions,
-          "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions, "standing3d": Standing3DOptions}
+          "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions, "standing3d": Standing3DOptions,
+          "lab_trial": LabTrialOptions}
 
 
 def issue_paths(model, options) -> list[str]:
@@ -89,6 +91,8 @@ def test_example_options_are_accepted_and_build_what_the_task_solves(study, tmp_
         elif plan.study.task == "reaching":
             from gaitstudy.tasks.reaching import initial_guess
             assert initial_guess(opts, 0).size == 8 * opts.nodes
+        elif plan.study.task == "lab_trial":  # its files resolve against the study file's folder
+            assert Path(opts.data_folder).is_absolute() and opts.path(opts.trial.markers).is_file()
         else:
             hash(opts)  # the NLP caches are keyed by the parsed options
 
