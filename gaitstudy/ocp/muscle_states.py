@@ -24,7 +24,7 @@ A failed solve returns ``success=False`` with IPOPT's status; nothing raises for
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
@@ -119,52 +119,108 @@ def guess_states(model: Gait2D, cycle: MeasuredCycle) -> tuple[np.ndarray, np.nd
     return lce, np.full_like(lce, GUESS_ACTIVATION)
 
 
-def solve_muscle_states(model: Gait2D, cycle: MeasuredCycle, settings: SolverSettings = SolverSettings(),
-                        passive_moments: bool = False) -> MuscleStates:
-    """Solve eqs 5.7-5.10 (module docstring) for ``model`` (a muscle-driven Gait2D scaled to the
-    subject) and the measured ``cycle``."""
-    if not model.muscle_driven:
-        raise ValueError("muscle states need the muscle-driven model")
-    n, nm = cycle.nodes, layout.NM
-    h = cycle.duration_s / n
+@dataclass(frozen=True)
+class _Leg:
+    """One leg's solve: IPOPT's status, success, iterations, wall time, objective and the leg's
+    (8, N) l_CE, a and u."""
+
+    status: str
+    success: bool
+    iterations: int
+    wall_time_s: float
+    build_time_s: float
+    objective: float
+    LCE: np.ndarray
+    A: np.ndarray
+    U: np.ndarray
+
+
+def _solve_leg(model: Gait2D, cycle: MeasuredCycle, side: str, settings: SolverSettings,
+               passive_moments: bool, guess: tuple[np.ndarray, np.ndarray]) -> _Leg:
+    """Eqs 5.7-5.10 for the 8 muscles and 3 joints of one leg (the other leg's muscles held at the
+    guess: no row of this leg depends on them)."""
+    n, h = cycle.nodes, cycle.duration_s / cycle.nodes
+    legs, joints = layout.side_slice(side), [layout.JOINTS.index(f"{j}_{side[0]}") for j in ("hip", "knee", "ankle")]
     built = time.perf_counter()
-    mass = model.params.body.total_mass_kg
-    lce, act, u = (ca.MX.sym(name, nm, n) for name in ("lce", "a", "u"))
+    lce0, act0 = guess
+    leg_lce, leg_act, leg_u = (ca.MX.sym(name, layout.NLEG, n) for name in ("lce", "a", "u"))
+    lce, act, u = ca.MX(ca.DM(lce0)), ca.MX(ca.DM(act0)), ca.MX(ca.DM(act0))
+    lce[legs, :], act[legs, :], u[legs, :] = leg_lce, leg_act, leg_u
     x = _states(cycle, lce, act)
     xdot = ca.vertcat(ca.DM.zeros(2 * layout.NQ, n), (lce - _previous(lce)) / h, (act - _previous(act)) / h)
     p = ca.repmat(ca.DM(model.p0), 1, n)
     f = model.dynamics.map(n)(x, xdot, u, p)
     out = model.outputs.map(n)(x=x, xdot=xdot, u=u, p=p)
     moments = out["joint_moments"] if passive_moments else _muscle_moments(model, out["muscle_forces"], model.p0)
-    contraction = f[layout.LCE, :]
-    activation = f[layout.ACT, :] * h
-    balance = (moments - cycle.moments_nm) / mass
-    g = ca.veccat(contraction, activation, balance)
-    w = ca.veccat(lce, act, u)
-    objective = ca.sumsqr(act) / n
-    solver = ca.nlpsol("muscle_states", "ipopt", {"x": w, "f": objective, "g": g},
+    rows = [layout.LCE.start + i for i in range(legs.start, legs.stop)]
+    contraction = f[rows, :]
+    activation = f[[layout.ACT.start + i for i in range(legs.start, legs.stop)], :] * h
+    balance = (moments[joints, :] - cycle.moments_nm[joints]) / model.params.body.total_mass_kg
+    w = ca.veccat(leg_lce, leg_act, leg_u)
+    solver = ca.nlpsol(f"muscle_states_{side}", "ipopt",
+                       {"x": w, "f": ca.sumsqr(leg_act) / n, "g": ca.veccat(contraction, activation, balance)},
                        {**settings.ipopt_options(), "expand": True})
     build = time.perf_counter() - built
-    lce0, act0 = guess_states(model, cycle)
-    u_lo, u_hi = model.control_bounds()
-    lbw = np.concatenate([np.full(nm * n, LCE_BOUNDS[0]), np.zeros(nm * n), np.tile(u_lo, n)])
-    ubw = np.concatenate([np.full(nm * n, LCE_BOUNDS[1]), np.tile(u_hi, n), np.tile(u_hi, n)])
-    w0 = np.clip(np.concatenate([lce0.ravel(order="F"), act0.ravel(order="F"), act0.ravel(order="F")]),
-                 lbw, ubw)
+    u_lo, u_hi = (bound[legs] for bound in model.control_bounds())
+    nl = layout.NLEG * n
+    lbw = np.concatenate([np.full(nl, LCE_BOUNDS[0]), np.zeros(nl), np.tile(u_lo, n)])
+    ubw = np.concatenate([np.full(nl, LCE_BOUNDS[1]), np.tile(u_hi, n), np.tile(u_hi, n)])
+    w0 = np.concatenate([lce0[legs].ravel(order="F"), act0[legs].ravel(order="F"), act0[legs].ravel(order="F")])
     start = time.perf_counter()
-    res = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=0, ubg=0)
+    res = solver(x0=np.clip(w0, lbw, ubw), lbx=lbw, ubx=ubw, lbg=0, ubg=0)
     wall = time.perf_counter() - start
     stats = solver.stats()
     z = np.asarray(res["x"]).ravel()
-    LCE, A, U = (z[k * nm * n:(k + 1) * nm * n].reshape((nm, n), order="F") for k in range(3))
-    signal_fn = ca.Function("signals", [w], [out[k] for k in SIGNALS] + [moments])
-    values = [np.asarray(v) for v in signal_fn(z)]
-    signals = dict(zip(SIGNALS, values[:-1]), controls=U)
-    return MuscleStates(status=stats["return_status"], success=bool(stats["success"]),
-                        iterations=int(stats["iter_count"]), wall_time_s=wall, objective=float(res["f"]),
-                        U=U, A=A, LCE=LCE, signals=signals,
-                        moment_error_nm=float(np.abs(values[-1] - cycle.moments_nm).max()), step_s=h,
-                        build_time_s=build)
+    LCE, A, U = (z[k * nl:(k + 1) * nl].reshape((layout.NLEG, n), order="F") for k in range(3))
+    return _Leg(stats["return_status"], bool(stats["success"]), int(stats["iter_count"]), wall, build,
+                float(res["f"]), LCE, A, U)
+
+
+def _mirrored(cycle: MeasuredCycle) -> bool:
+    """Whether the left leg's data are exactly the right leg's half a cycle later (an average cycle
+    of both sides, lab/trial.py), so that the left leg's solution is the right one's shifted."""
+    if cycle.nodes % 2:
+        return False
+    right = [layout.JOINTS.index(f"{j}_r") for j in ("hip", "knee", "ankle")]
+    left = [layout.JOINTS.index(f"{j}_l") for j in ("hip", "knee", "ankle")]
+    return all(np.array_equal(np.roll(a[right], cycle.nodes // 2, axis=1), a[left])
+               for a in (cycle.angles_rad, cycle.velocities_rad_per_s, cycle.moments_nm))
+
+
+def solve_muscle_states(model: Gait2D, cycle: MeasuredCycle, settings: SolverSettings = SolverSettings(),
+                        passive_moments: bool = False) -> MuscleStates:
+    """Solve eqs 5.7-5.10 (module docstring) for ``model`` (a muscle-driven Gait2D scaled to the
+    subject) and the measured ``cycle``.  The problem separates into the two legs (the objective is a
+    sum, every constraint belongs to one leg), so each leg is its own NLP; when the left leg's data
+    are the right leg's half a cycle later (:func:`_mirrored`) the left solution is the right one
+    shifted, exactly, and only the right leg is solved.  Status, success and iterations cover the
+    solves made; the objective is the sum over both legs."""
+    if not model.muscle_driven:
+        raise ValueError("muscle states need the muscle-driven model")
+    n, h = cycle.nodes, cycle.duration_s / cycle.nodes
+    guess = guess_states(model, cycle)
+    right = _solve_leg(model, cycle, "right", settings, passive_moments, guess)
+    if _mirrored(cycle):
+        shift = n // 2
+        left = replace(right, iterations=0, wall_time_s=0.0, build_time_s=0.0, LCE=np.roll(right.LCE, shift, axis=1),
+                       A=np.roll(right.A, shift, axis=1), U=np.roll(right.U, shift, axis=1))
+    else:
+        left = _solve_leg(model, cycle, "left", settings, passive_moments, guess)
+    LCE, A, U = (np.vstack([getattr(right, k), getattr(left, k)]) for k in ("LCE", "A", "U"))
+    x = _states(cycle, LCE, A)
+    xdot = np.vstack([np.zeros((2 * layout.NQ, n)), (LCE - np.roll(LCE, 1, axis=1)) / h,
+                      (A - np.roll(A, 1, axis=1)) / h])
+    out = model.outputs.map(n)(x=x, xdot=xdot, u=U, p=np.tile(np.asarray(model.p0)[:, None], n))
+    signals = {k: np.asarray(out[k]) for k in SIGNALS}
+    moments = signals["joint_moments"] if passive_moments else \
+        np.asarray(_muscle_moments(model, ca.DM(signals["muscle_forces"]), model.p0))
+    legs = (right, left)
+    failed = [leg for leg in legs if not leg.success]
+    return MuscleStates(status=(failed[0] if failed else right).status, success=not failed,
+                        iterations=sum(leg.iterations for leg in legs), wall_time_s=sum(leg.wall_time_s for leg in legs),
+                        objective=right.objective + left.objective, U=U, A=A, LCE=LCE, signals={**signals, "controls": U},
+                        moment_error_nm=float(np.abs(moments - cycle.moments_nm).max()), step_s=h,
+                        build_time_s=sum(leg.build_time_s for leg in legs))
 
 
 #: Model outputs kept as signals of the solution (the metabolic models read them, outcomes.py).

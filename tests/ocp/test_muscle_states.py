@@ -143,7 +143,9 @@ def test_the_left_leg_is_the_right_half_a_cycle_later(simulation, with_passive):
     assert np.abs(sim[8:] - np.roll(sim[:8], half, axis=1)).max() < 1e-8
     A = with_passive.A
     difference = np.abs(A[8:] - np.roll(A[:8], POINTS // 2, axis=1)).max()
-    assert difference < 1e-6, difference  # measured 3e-13
+    # the resampled data are mirrored only to 2e-11, not exactly, so each leg is its own solve (each to
+    # IPOPT's tol): measured 1.1e-4
+    assert difference < 1e-3, difference
 
 
 def test_without_passive_moments_the_muscles_make_the_moments(simulation, cycle, with_passive, without_passive):
@@ -172,7 +174,7 @@ def test_moments_no_muscle_can_make_fail_with_ipopts_status(simulation):
                                  passive_moments=True)
     assert states.success is False
     assert states.status == "Maximum_Iterations_Exceeded"
-    assert states.iterations == 200
+    assert states.iterations == 2 * 200  # both legs (the data are not exactly mirrored), each to max_iter
     assert states.moment_error_nm > 100.0
     assert np.all(np.isfinite(states.A))
 
@@ -199,3 +201,19 @@ def test_duration_and_speed_must_be_positive(duration, speed):
     zeros = np.zeros((6, 10))
     with pytest.raises(ValueError, match="positive"):
         MeasuredCycle(zeros, zeros, zeros, duration_s=duration, speed_m_per_s=speed)
+
+
+def test_an_exactly_mirrored_cycle_solves_one_leg_and_shifts_it(simulation):
+    """Left data equal to the right half a cycle later (as lab/trial.py averages both sides): one
+    solve, and the left leg's states are the right leg's shifted exactly."""
+    model = simulation[0]
+    cycle = _cycle(simulation, 40)
+    right = [0, 1, 2]
+    mirrored = MeasuredCycle(*(np.vstack([a[right], np.roll(a[right], 20, axis=1)])
+                               for a in (cycle.angles_rad, cycle.velocities_rad_per_s, cycle.moments_nm)),
+                             cycle.duration_s, cycle.speed_m_per_s)
+    states = solve_muscle_states(model, mirrored, passive_moments=True)
+    assert states.success, states.status
+    np.testing.assert_array_equal(states.A[8:], np.roll(states.A[:8], 20, axis=1))
+    np.testing.assert_array_equal(states.LCE[8:], np.roll(states.LCE[:8], 20, axis=1))
+    assert states.moment_error_nm < 1e-6
