@@ -34,6 +34,10 @@ MOT_SUFFIXES = ("force_vx", "force_vy", "force_vz", "force_px", "force_py", "for
 C3D_CHANNELS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 METRES_PER_UNIT = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
 NEWTON_METRES_PER_MOMENT_UNIT = {"nmm": 1e-3, "nm": 1.0}
+#: Vertical force (N) below which a C3D plate's centre of pressure is undefined (NaN): above a
+#: plate's noise floor (a COP computed from noise puts noise forces anywhere on the plate).  Winter's
+#: method leaves the force out there (lab/trial.py), at most this force times the lever arm.
+MIN_FZ_N = 10.0
 
 
 def uniform_rate(time_s: np.ndarray, *, file: str | Path | None, field: str = "time") -> float:
@@ -112,7 +116,7 @@ def _value(parameters: Mapping, group: str, name: str, file) -> np.ndarray | lis
 
 
 def plates_from_c3d(parameters: Mapping, analogs: np.ndarray, *, start_s: float = 0.0,
-                    file: str | Path | None = None, min_fz_n: float = 10.0) -> ForcePlateData | None:
+                    file: str | Path | None = None, min_fz_n: float = MIN_FZ_N) -> ForcePlateData | None:
     """The type-2 plates of a C3D file at ANALOG:RATE, or None when FORCE_PLATFORM:USED is 0 or
     absent.
 

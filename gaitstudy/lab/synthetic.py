@@ -8,7 +8,8 @@ points of that leg (the trunk points are shared by both sides), ``lateral_m`` to
 or left (side l) of the sagittal plane.  Each foot has its own force plate (a split-belt treadmill):
 the force is the sum of that foot's heel and toe contact forces, the centre of pressure on the
 ground plane y = 0 is the point about which those forces have no moment,
-x_cop = Σ (x_i F_y,i − y_i F_x,i) / Σ F_y,i, and there is no free moment in the sagittal plane.
+x_cop = Σ (x_i F_y,i − y_i F_x,i) / Σ F_y,i (undefined, NaN, below forceplates.MIN_FZ_N as a C3D
+plate has it), and there is no free moment in the sagittal plane.
 Noise: independent Gaussian, ``marker_noise_m`` on every marker coordinate and ``force_noise_n`` on
 every force component (seeded).
 
@@ -25,6 +26,7 @@ import numpy as np
 from ..model import layout
 from ..model.gait2d import Gait2D
 from ..ocp.periodic_spline import periodic_cubic
+from .forceplates import MIN_FZ_N
 from .records import ForcePlateData, MarkerData, PlateRecord
 
 #: Planar landmark -> model stick point ({s}: r or l; the trunk points have no side).
@@ -124,7 +126,7 @@ interval as the marker frames."""
         fx = fx + rng.normal(0.0, force_noise_n, fx.shape)
         fy = fy + rng.normal(0.0, force_noise_n, fy.shape)
         with np.errstate(divide="ignore", invalid="ignore"):
-            cop_x = np.where(fy > 1.0, about_origin / fy, np.nan) - belt * t_analog
+            cop_x = np.where(fy > MIN_FZ_N, about_origin / fy, np.nan) - belt * t_analog
         lateral = -lateral_m if s == "r" else lateral_m
         force = np.column_stack([fx, np.zeros_like(fx), fy])
         on_ground = np.isfinite(cop_x)

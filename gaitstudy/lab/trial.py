@@ -202,8 +202,10 @@ def _sagittal_load(source: TrialSource, plates: ForcePlateData, side: str):
         raise _fail(source, source.forces or source.markers, f"plate {name}",
                     "centre of pressure missing while the plate is loaded")
     ground = float(np.median(cop[loaded, 1]))
-    cop_x = np.where(loaded, np.nan_to_num(cop[:, 0]), 0.0)
-    moment = np.where(loaded, cop_x * force[:, 1] - ground * force[:, 0], 0.0)
+    # where the file gives no centre of pressure (an unloaded plate) neither force nor moment acts
+    known = np.isfinite(cop[:, 0])
+    force = np.where(known[:, None], force, 0.0)
+    moment = np.where(known, np.nan_to_num(cop[:, 0]) * force[:, 1] - ground * force[:, 0], 0.0)
     signals = np.column_stack([force, moment])
     if not np.all(np.isfinite(signals)):
         raise _fail(source, source.forces or source.markers, f"plate {name}", "NaN force samples")

@@ -53,7 +53,7 @@ def test_round_trip_markers_and_plate(tmp_path):
     np.testing.assert_allclose(plate.cop_m[loaded], original.cop_m[loaded], rtol=0, atol=1e-6)
     np.testing.assert_allclose(plate.free_moment_nm[loaded], original.free_moment_nm[loaded],
                                rtol=0, atol=1e-4)
-    assert np.isnan(plate.cop_m[:5]).all()  # Fz 2 N is below the threshold
+    assert np.isnan(plate.cop_m[:5]).all()  # Fz 2 N is below the threshold (forceplates.MIN_FZ_N)
 
 
 def test_round_trip_of_the_opensim_walk(tmp_path):

@@ -5,12 +5,12 @@ make_round_trip_fixture.py: 200 points, trapezoid, tracking + effort of the acti
 1.80 m / 75 kg) is walked for three cycles on a split-belt treadmill (lab/synthetic.py), with 1 mm
 marker noise and 2 N force noise, written as C3D and as TRC + GRF .mot, and processed as a lab
 trial (6 Hz, Winter's method with the model's own segments).  Measured (seed 1):
-  moments, RMS error / peak-to-peak range:  hip 4.2 %, knee 2.7 %, ankle 1.5 %
-           (RMS error / RMS of the moment:   hip 21 %, knee 10 %, ankle 4.1 %; the error sits at heel
+  moments, RMS error / peak-to-peak range:  hip 4.2 %, knee 2.7 %, ankle 1.4 %
+           (RMS error / RMS of the moment:   hip 21 %, knee 11 %, ankle 4.0 %; the error sits at heel
             strike and late swing, where the 6 Hz filter cannot follow the simulation)
   cost of transport from the muscle states (eqs 5.7-5.10, 100 points) against the simulation's own:
-           umberger +2.2 %, bhargava +1.5 %, houdijk +1.2 %, lichtwark +2.7 %, minetti +4.7 %,
-           margaria +3.6 %; kim (joint based, from the filtered velocities and moments) -8.9 %.
+           umberger -0.3 %, bhargava -2.1 %, houdijk -2.8 %, lichtwark +1.8 %, minetti +4.1 %,
+           margaria +3.5 %; kim (joint based, from the filtered velocities and moments) -7.6 %.
 """
 
 from pathlib import Path
