@@ -178,10 +178,10 @@ def test_the_measured_cost_is_eq_5_12_of_the_gas_values(solved):
 
 BAD_INPUT = {
     # case: (trial options of the study, line it names (start of the line), texts of the message)
-    "unknown marker": ({"marker_names": {"knee_r": "R.Knie"}}, "    markers:",
-                       ("options.trial.markers", "walk.c3d", "R.Knie", "no such marker")),
-    "unknown plate": ({"plates": {"r": "plate9"}}, "    markers:",
-                      ("options.trial.markers", "walk.c3d", "plates.r", "plate9")),
+    "unknown marker": ({"marker_names": {"knee_r": "R.Knie"}}, "      knee_r:",
+                       ("options.trial.marker_names.knee_r", "walk.c3d", "R.Knie", "no such marker")),
+    "unknown plate": ({"plates": {"r": "plate9"}}, "    plates:",
+                      ("options.trial.plates.r", "walk.c3d", "plates.r", "plate9")),
     "short gas file": ({"gas": "short_gas.csv"}, "    gas:",
                        ("options.trial.gas", "short_gas.csv", "time", "180 s")),
     "missing file": ({"markers": "gone.c3d"}, "    markers:",

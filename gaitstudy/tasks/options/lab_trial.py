@@ -172,5 +172,5 @@ class LabTrialOptions(Section):
         try:
             check_trial(self)
         except TrialCheckError as exc:
-            raise RuleError(("trial", exc.option), str(exc)) from None
+            raise RuleError(("trial", *exc.option), str(exc)) from None
         return self
