@@ -39,6 +39,11 @@ MuInit = Annotated[Positive, Field(le=1000)]
 Gain = Annotated[NonNegative, Field(le=MAX_GAIN)]
 Flag = Annotated[bool, Strict()]
 
+
+def none_is_empty(value):
+    """An empty YAML section (``contact:``) means the defaults."""
+    return {} if value is None else value
+
 Model = TypeVar("Model", bound=BaseModel)
 
 

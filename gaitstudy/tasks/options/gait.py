@@ -19,7 +19,8 @@ from ...model.parameters import (ACTUATIONS, ContactParameters, ModelParameters,
 from ...model.scaling import scale_body
 from ...ocp.problem import (CYCLES, DEFAULT_SPEEDS, EFFORT_OF, HESSIANS, METABOLIC_MODELS, METABOLIC_PER,
                             MUMPS_SCALINGS, SCHEMES, TERMS, GaitProblem, SolverSettings)
-from . import Flag, Integer, Iterations, MuInit, NonNegative, Number, RuleError, Section, Tolerance, register
+from . import (Flag, Integer, Iterations, MuInit, NonNegative, Number, RuleError, Section, Tolerance, none_is_empty,
+               register)
 
 #: Upper limit of ``problem.nodes`` (the NLP grows linearly: about 66 variables per node).
 MAX_NODES = 1000
@@ -53,11 +54,6 @@ def _increasing(value: tuple, what: str) -> tuple:
     if not value[0] < value[1]:
         raise ValueError(f"{what} needs min < max, got [{value[0]:g}, {value[1]:g}]")
     return value
-
-
-def _none_is_empty(value):
-    """An empty YAML section (``contact:``) means the defaults."""
-    return {} if value is None else value
 
 
 class _Part(Section):
@@ -160,7 +156,7 @@ class ModelOptions(Section):
     @field_validator("contact", "passive", "muscle_constants", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
 
 
 class ProblemOptions(Section):
@@ -314,7 +310,7 @@ class GaitOptions(Section):
     @field_validator("model", "problem", "solver", "start", "accept", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
 
     @model_validator(mode="after")
     def _consistent(self):

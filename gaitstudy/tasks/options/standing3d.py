@@ -26,7 +26,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, field_validator, model_validator
 
-from . import Flag, Integer, Iterations, Number, RuleError, Section, Tolerance, register
+from . import Flag, Integer, Iterations, Number, RuleError, Section, Tolerance, none_is_empty, register
 from ...study.subjects import HEIGHT_M
 
 #: Largest alignment rotation (deg) and translation (mm) of model.alignment (Table III goes to 10 deg
@@ -39,10 +39,6 @@ BMI_KG_PER_M2 = (10.0, 60.0)
 #: The unscaled Hamner 2010 model (gait3d docstring): its mass and reference height.
 MODEL_MASS_KG = 74.9646
 MODEL_HEIGHT_M = 1.779
-
-
-def _none_is_empty(value):
-    return {} if value is None else value
 
 
 class AlignmentOptions(Section):
@@ -86,7 +82,7 @@ class ModelOptions(Section):
     @field_validator("alignment", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
 
     @model_validator(mode="after")
     def _alignment_needs_prosthesis(self):
@@ -163,4 +159,4 @@ class Standing3DOptions(Section):
     @field_validator("model", "subject", "start", "solver", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
