@@ -18,11 +18,10 @@ from .calorimetry import measured_cost
 from .errors import LabDataError
 from .forceplates import plates_from_mot
 from .gas import read_gas_exchange
+from .planar_kinematics import IK_COORDINATES
 from .sto import read_sto
 from .trc import read_trc
 
-#: IK coordinates of the planar joints ({s}: r or l).
-IK_COORDINATES = ("hip_flexion_{s}", "knee_angle_{s}", "ankle_angle_{s}")
 
 
 class TrialCheckError(ValueError):
@@ -39,10 +38,6 @@ def _existing(options, option: str, label: str) -> Path | None:
     if path is not None and not path.is_file():
         raise TrialCheckError((option,), LabDataError(path, option, "no such file", trial=label))
     return path
-
-
-def _named(error: LabDataError, label: str) -> LabDataError:
-    return LabDataError(error.file, error.field, error.reason, line=error.line, trial=error.trial or label)
 
 
 def check_trial(options) -> None:
@@ -67,7 +62,7 @@ def check_trial(options) -> None:
             option = ("kinematics",)
             table = read_sto(paths["kinematics"])
             for side in ("r", "l"):
-                for column in IK_COORDINATES:
+                for column in IK_COORDINATES.values():
                     if column.format(s=side) not in table.columns:
                         raise LabDataError(paths["kinematics"], column.format(s=side), "coordinate missing",
                                            trial=label)
@@ -108,4 +103,4 @@ def check_trial(options) -> None:
     except LabDataError as exc:
         if option == ("gas",) and exc.trial == "rest":  # measured_cost names the resting trial 'rest'
             option = ("rest_gas",)
-        raise TrialCheckError(option, _named(exc, label)) from None
+        raise TrialCheckError(option, exc.in_trial(label)) from None

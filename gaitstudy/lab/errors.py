@@ -26,3 +26,7 @@ class LabDataError(ValueError):
         if field is not None:
             where.append(field)
         super().__init__(f"{', '.join(where)}: {message}" if where else message)
+
+    def in_trial(self, trial: str, file: str | Path | None = None) -> "LabDataError":
+        """This error with the trial and the file filled in where it names none."""
+        return LabDataError(self.file or file, self.field, self.reason, line=self.line, trial=self.trial or trial)

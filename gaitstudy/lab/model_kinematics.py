@@ -28,13 +28,19 @@ JOINT_BODIES = {"hip": "femur_{s}", "knee": "tibia_{s}", "ankle": "talus_{s}", "
 def joint_centres(model_path: str | Path, coordinates: pd.DataFrame, side: str) -> dict[str, np.ndarray]:
     """Landmark -> (n, 3) ground-frame positions (m) of JOINT_BODIES for ``side`` ('r' or 'l') over
     the frames of ``coordinates`` (read_sto of an IK .mot: a time column, coordinate columns)."""
+    return sides_joint_centres(model_path, coordinates, (side,))[side]
+
+
+def sides_joint_centres(model_path: str | Path, coordinates: pd.DataFrame,
+                        sides: tuple[str, ...]) -> dict[str, dict[str, np.ndarray]]:
+    """:func:`joint_centres` of several sides, {side: {landmark: (n, 3)}}, reading the model once."""
     try:
         model = read_osim(model_path, forces=False)
     except OsimFileError as exc:
         raise LabDataError(model_path, "model", str(exc)) from None
-    bodies = {name: body.format(s=side) for name, body in JOINT_BODIES.items()}
+    bodies = {(side, name): body.format(s=side) for side in sides for name, body in JOINT_BODIES.items()}
     known = {b.name for b in model.bodies}
-    for landmark, body in bodies.items():
+    for (side, landmark), body in bodies.items():
         if body not in known:
             raise LabDataError(model_path, "model", f"no body {body!r} (the {landmark} centre of side "
                                                     f"{side!r}) in the model")
@@ -50,6 +56,9 @@ def joint_centres(model_path: str | Path, coordinates: pd.DataFrame, side: str) 
     q = ca.SX.sym("q", len(coords))
     poses = kinematics.body_poses(model, q)
     origins = ca.Function("origins", [q], [ca.horzcat(*[poses[b][1] for b in bodies.values()])])
-    frames = np.asarray(origins.map(len(coordinates))(np.vstack(columns)))  # (3, 4 n)
+    frames = np.asarray(origins.map(len(coordinates))(np.vstack(columns)))  # (3, bodies x frames)
     per_frame = frames.reshape(3, len(bodies), len(coordinates), order="F")
-    return {name: per_frame[:, k, :].T for k, name in enumerate(bodies)}
+    out: dict[str, dict[str, np.ndarray]] = {side: {} for side in sides}
+    for k, (side, landmark) in enumerate(bodies):
+        out[side][landmark] = per_frame[:, k, :].T
+    return out

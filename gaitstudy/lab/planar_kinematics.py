@@ -28,6 +28,8 @@ SEGMENTS = {"trunk": ("shoulder", "hip"), "thigh": ("hip", "knee"), "shank": ("k
 JOINTS = {"hip": ("trunk", "thigh", 0.0), "knee": ("thigh", "shank", 0.0),
           "ankle": ("shank", "foot", -np.pi / 2)}
 LANDMARKS = ("shoulder", "hip", "knee", "ankle", "heel", "toe")
+#: OpenSim inverse-kinematics coordinate of each joint ({s}: r or l); its conventions are these.
+IK_COORDINATES = {"hip": "hip_flexion_{s}", "knee": "knee_angle_{s}", "ankle": "ankle_angle_{s}"}
 AXES = {"X": 0, "Y": 1, "Z": 2}
 
 

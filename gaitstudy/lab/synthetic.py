@@ -134,10 +134,3 @@ interval as the marker frames."""
         plates.append(PlateRecord(PLATE_OF_SIDE[s], force, cop, np.zeros_like(force)))
     return markers, ForcePlateData(analog_rate_hz, t_analog, tuple(plates))
 
-
-def true_joint_moments(model: Gait2D, X: np.ndarray) -> np.ndarray:
-    """The model's own joint moments (6, N) at the points of a full-cycle solution X (they depend on
-    the state only: muscle moments and passive moments)."""
-    n = X.shape[1]
-    zeros_xd, zeros_u = np.zeros(model.nx), np.zeros(model.nu)
-    return np.column_stack([model.evaluate(X[:, k], zeros_xd, zeros_u)["joint_moments"] for k in range(n)])

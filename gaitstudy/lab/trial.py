@@ -48,16 +48,14 @@ from .events import foot_events
 from .filtering import butterworth_dual_pass, derivative, filter_markers
 from .forceplates import plates_from_mot
 from .inverse_dynamics import leg_inverse_dynamics, segment_motion
-from .model_kinematics import joint_centres
-from .planar_kinematics import LANDMARKS, leg_kinematics, project_sagittal, segment_angle
+from .model_kinematics import sides_joint_centres
+from .planar_kinematics import IK_COORDINATES, LANDMARKS, leg_kinematics, project_sagittal, segment_angle
 from .records import ForcePlateData, MarkerData
 from .sto import read_sto
 from .trc import read_trc
 
 SIDES = ("r", "l")
 JOINTS = ("hip", "knee", "ankle")
-#: IK coordinate of each planar joint ({s}: r or l).
-IK_COORDINATES = {"hip": "hip_flexion_{s}", "knee": "knee_angle_{s}", "ankle": "ankle_angle_{s}"}
 
 
 @dataclass(frozen=True)
@@ -112,11 +110,6 @@ def _fail(source: TrialSource, file, fieldname: str, message: str) -> LabDataErr
     return LabDataError(file, fieldname, message, trial=source.name)
 
 
-def _with_trial(exc: LabDataError, source: TrialSource, file) -> LabDataError:
-    """``exc`` with the trial (and the file, if it named none) filled in."""
-    return LabDataError(exc.file or file, exc.field, exc.reason, line=exc.line, trial=source.name)
-
-
 def _read_markers(source: TrialSource) -> tuple[MarkerData, Optional[ForcePlateData]]:
     path = source.markers
     if path.suffix.lower() == ".c3d":
@@ -168,10 +161,10 @@ def _ik_kinematics(source: TrialSource):
         raise _fail(source, source.kinematics, "time", "needs at least 3 frames at a constant rate")
     rate = 1.0 / float(steps.mean())
     landmarks, angles, velocities = {}, {}, {}
+    centres = sides_joint_centres(source.model, table, SIDES)
     for s in SIDES:
-        centres = joint_centres(source.model, table, s)
         landmarks[s] = {lm: butterworth_dual_pass(project_sagittal(p, source.forward, source.up), rate,
-                                                  source.cutoff_hz) for lm, p in centres.items()}
+                                                  source.cutoff_hz) for lm, p in centres[s].items()}
         angles[s], velocities[s] = {}, {}
         for j, column in IK_COORDINATES.items():
             name = column.format(s=s)
@@ -255,7 +248,7 @@ def trial_dynamics(source: TrialSource) -> TrialDynamics:
             time, rate, landmarks, angles, velocities, gaps = _marker_kinematics(source, markers)
         plates = _plates(source, from_c3d)
     except LabDataError as exc:
-        raise _with_trial(exc, source, source.markers or source.kinematics) from None
+        raise exc.in_trial(source.name, source.markers or source.kinematics) from None
     inside = (time >= plates.time_s[0]) & (time <= plates.time_s[-1])
     if inside.sum() < 3:
         raise _fail(source, source.forces or source.markers, "time",
@@ -280,7 +273,7 @@ def trial_dynamics(source: TrialSource) -> TrialDynamics:
                                  source.contact_threshold_n, start_s=float(plates.time_s[0]),
                                  name=f"plate {source.plates[s]} vertical force")
         except LabDataError as exc:
-            raise _with_trial(exc, source, source.forces or source.markers) from None
+            raise exc.in_trial(source.name, source.forces or source.markers) from None
         sides[s] = SideSignals(angles={j: angles[s][j][inside] for j in JOINTS},
                                velocities={j: velocities[s][j][inside] for j in JOINTS},
                                moments={j: getattr(loads_id, j).moment for j in JOINTS}, grf=grf)
@@ -317,7 +310,7 @@ def average_cycle(source: TrialSource, dynamics: TrialDynamics, speed_m_per_s: f
             cut = cycle_cuts.cut_cycles(dynamics.time_s, dynamics.heel_strikes_s[s], signals,
                                         long_gaps=gaps, n_points=n_points)
         except LabDataError as exc:
-            raise _with_trial(exc, source, source.forces or source.markers) from None
+            raise exc.in_trial(source.name, source.forces or source.markers) from None
         per_side[s] = cut.cycles
         skipped += [f"side {s}: {c.reason}" for c in cut.skipped]
     if not per_side["r"] and not per_side["l"]:

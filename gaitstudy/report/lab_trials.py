@@ -13,14 +13,10 @@ import math
 
 import pandas as pd
 
+from ..lab.trial_type import trial_type
 from ..metabolic_names import MODELS
 from .metabolic_comparison import CALCULATED, COLUMNS, JOINTS, MEASURED, TOTAL
 from .results import StudyResults
-
-
-def trial_type(trial: dict) -> str:
-    """The trial's type label (tasks/options/lab_trial.TrialOptions.label)."""
-    return trial.get("type") or f"{trial['speed_m_per_s']:g} m/s {trial.get('incline_pct', 0.0):g} %"
 
 
 def trial_costs(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
@@ -40,7 +36,8 @@ def trial_costs(results: StudyResults) -> tuple[pd.DataFrame, list[str]]:
                 key = f"cost_of_transport_{model}_j_per_kg_m" if joint == TOTAL else \
                     f"cost_of_transport_{model}_{joint}_j_per_kg_m"
                 rows.append({"subject": str(trial["subject"]), "trial": row["condition"],
-                             "trial_type": trial_type(trial), "speed_m_per_s": float(trial["speed_m_per_s"]),
+                             "trial_type": trial_type(trial.get("type"), trial["speed_m_per_s"],
+                                                         trial.get("incline_pct", 0.0)), "speed_m_per_s": float(trial["speed_m_per_s"]),
                              "incline_pct": float(trial.get("incline_pct", 0.0)), "model": model, "joint": joint,
                              CALCULATED: float(row[key]), MEASURED: measured})
     return pd.DataFrame(rows, columns=list(COLUMNS)), notes

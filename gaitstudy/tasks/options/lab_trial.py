@@ -36,17 +36,14 @@ from typing import Literal, Optional
 
 from pydantic import Field, field_validator, model_validator
 
-from . import Flag, Iterations, MuInit, Number, Positive, RuleError, Section, Tolerance, register
+from . import Flag, Iterations, MuInit, Number, Positive, RuleError, Section, Tolerance, none_is_empty, register
+from ...lab.planar_kinematics import LANDMARKS
+from ...lab.trial_type import trial_type
 
 HEIGHT_M = (0.5, 3.0)
 MASS_KG = (10.0, 300.0)
 MAX_SPEED_M_PER_S = 10.0
-LANDMARKS = ("shoulder", "hip", "knee", "ankle", "heel", "toe")
 AXIS_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
-
-
-def _none_is_empty(value):
-    return {} if value is None else value
 
 
 class AxesOptions(Section):
@@ -86,7 +83,7 @@ class TrialOptions(Section):
     @field_validator("axes", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
 
     @model_validator(mode="after")
     def _sources(self):
@@ -111,8 +108,8 @@ class TrialOptions(Section):
 
     @property
     def label(self) -> str:
-        """The trial type: ``type`` or '<speed> m/s <incline> %'."""
-        return self.type or f"{self.speed_m_per_s:g} m/s {self.incline_pct:g} %"
+        """The trial type: ``type`` or '<speed> m/s <incline> %' (lab.trial_type)."""
+        return trial_type(self.type, self.speed_m_per_s, self.incline_pct)
 
 
 class ProcessingOptions(Section):
@@ -157,7 +154,7 @@ class LabTrialOptions(Section):
     @field_validator("processing", "gas", "muscle_states", mode="before")
     @classmethod
     def _empty(cls, value):
-        return _none_is_empty(value)
+        return none_is_empty(value)
 
     def path(self, name: Optional[str]) -> Optional[Path]:
         """A trial file's path: relative ones under data_folder."""
