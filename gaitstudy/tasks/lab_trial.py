@@ -66,6 +66,13 @@ def _source(opts: LabTrialOptions):
         contact_threshold_n=p.contact_threshold_n, segments=p.segments)
 
 
+def _settings(opts: LabTrialOptions):
+    """IPOPT settings of the muscle-state problem."""
+    from ..ocp.problem import SolverSettings
+    ms = opts.muscle_states
+    return SolverSettings(max_iter=ms.max_iter, tol=ms.tol, mu_init=ms.mu_init, print_level=0)
+
+
 def _measured(opts: LabTrialOptions, name: str) -> dict:
     """Measured cost outcomes (NaN without gas files)."""
     from ..lab.calorimetry import measured_cost
@@ -89,7 +96,6 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     from ..lab.errors import LabDataError
     from ..lab.trial import average_cycle, trial_dynamics
     from ..ocp.muscle_states import solve_muscle_states
-    from ..ocp.problem import SolverSettings
     from ..outcomes import cycle_metabolic_summaries
 
     opts = parse(LabTrialOptions, options)
@@ -107,8 +113,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                          wall_time_s=time.perf_counter() - started, objective=math.nan)
     model = _model(t.height_m, t.mass_kg)
     ms = opts.muscle_states
-    settings = SolverSettings(max_iter=ms.max_iter, tol=ms.tol, mu_init=ms.mu_init, print_level=0)
-    states = solve_muscle_states(model, cycle.measured, settings, passive_moments=ms.passive_moments)
+    states = solve_muscle_states(model, cycle.measured, _settings(opts), passive_moments=ms.passive_moments)
     signals = {**states.signals, "joint_velocities": cycle.measured.velocities_rad_per_s}
     summaries = cycle_metabolic_summaries(signals, model.p0, t.mass_kg, states.step_s, t.speed_m_per_s)
     outcomes = {}
