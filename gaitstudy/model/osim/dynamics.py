@@ -15,6 +15,7 @@ against -J^T F only). Massless bodies have no inertia, as in OpenSim.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Sequence
 
 import casadi as ca
@@ -59,11 +60,36 @@ def _cross_force(motion, force):
     return ca.cross(w, n) + ca.cross(v, f), ca.cross(w, f)
 
 
+@dataclass(frozen=True)
+class NewtonEuler:
+    """What one RNEA pass (`newton_euler`) computes.
+
+    tau          generalized forces (n x 1), as `inverse_dynamics`
+    rotation     body name -> R ground-from-body (3 x 3); ground included
+    relative     child body name -> (R, p), its pose in its parent body (joint_function's R, p)
+    transmitted  child body name -> (n, f), body coordinates: the spatial force its joint's parent
+                 side exerts on it (N m about the body origin, N), i.e. the subtree's
+                 I a + v x* I v - gravity - external (Featherstone's f_i)
+    """
+
+    tau: object
+    rotation: dict
+    relative: dict
+    transmitted: dict
+
+
 def inverse_dynamics(model: OsimModel, q, qd, qdd, external: Sequence[ExternalForce] = (),
                      gravity: Vec3 | None = None):
     """tau (n x 1) = M qdd + C qd + G - sum over `external` of J_p^T F, with q, qd, qdd in the order
     of `model.coordinates()` (SX, MX or DM; numpy is taken as DM). `external` lists
     (body, local point, force in ground). `gravity` overrides model.gravity_m_s2 (e.g. zeros; may be a CasADi 3-vector)."""
+    return newton_euler(model, q, qd, qdd, external, gravity).tau
+
+
+def newton_euler(model: OsimModel, q, qd, qdd, external: Sequence[ExternalForce] = (),
+                 gravity: Vec3 | None = None) -> NewtonEuler:
+    """The RNEA of `inverse_dynamics` (same arguments), keeping the bodies' rotations and the
+    spatial forces transmitted across the joints (`NewtonEuler`)."""
     q, qd, qdd = as_casadi(q), as_casadi(qd), as_casadi(qdd)
     n = len(model.coordinates())
     if not (q.shape[0] == qd.shape[0] == qdd.shape[0] == n):
@@ -136,7 +162,9 @@ def inverse_dynamics(model: OsimModel, q, qd, qdd, external: Sequence[ExternalFo
             n_p, f_p = force[parent]
             force[parent] = (n_p + n_parent, f_p + f_parent)
     pieces = [t for t in tau if t is not None]
-    return ca.vertcat(*pieces) if pieces else type(q)(0, 1)
+    tau_all = ca.vertcat(*pieces) if pieces else type(q)(0, 1)
+    relative = {child: parts[child][:2] for _, _, child in tree}
+    return NewtonEuler(tau_all, rot, relative, {child: force[child] for _, _, child in tree})
 
 
 def _symbol_like(x, name: str, n: int):

@@ -64,6 +64,7 @@ import casadi as ca
 import numpy as np
 
 from gaitstudy.model.osim import dynamics as dyn
+from gaitstudy.model.osim import joint_loads as jl
 from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim import modifications as mod
 from gaitstudy.model.osim import path_fits as pf
@@ -78,7 +79,9 @@ HAMNER_PATH = str(Path(__file__).resolve().parents[2] / "data" / "models" / "Ful
 REMOVED_FISO_N = 1.0e-4
 ARM_TORQUE_LIMIT_NM = 100.0
 
-SCALAR_BLOCKS = ("mass_scale", "length_scale")
+SCALAR_BLOCKS = ("mass_scale", "length_scale", "friction_velocity_m_per_s")
+#: eq 4.4-4.5's v0 (section 4.2.1), p0's value; larger values in p smooth the friction for a continuation
+FRICTION_VELOCITY_M_PER_S = 1.0e-4
 MUSCLE_BLOCKS = ("fiso_n", "lceopt_m", "see_slack_m", "vmax_lceopt_per_s", "t_act_s", "t_deact_s",
                  "width_sq")
 PROSTHESIS_BLOCKS = ("prosthesis_stiffness", "prosthesis_damping", "alignment_flexion",
@@ -89,8 +92,9 @@ ALIGNMENT_BLOCKS = PROSTHESIS_BLOCKS[2:]
 @dataclass(frozen=True)
 class Layout3D(ParameterLayout):
     """ParameterLayout whose per-muscle blocks are named after the 3D model's muscles. Blocks:
-    mass_scale, length_scale (1 each); fiso_n, lceopt_m, see_slack_m, vmax_lceopt_per_s, t_act_s,
-    t_deact_s, width_sq (92 each); prosthesis_stiffness (N m/rad), prosthesis_damping (N m s/rad),
+    mass_scale, length_scale, friction_velocity_m_per_s (eq 4.4-4.5's v0, m/s) (1 each); fiso_n,
+    lceopt_m, see_slack_m, vmax_lceopt_per_s, t_act_s, t_deact_s, width_sq (92 each);
+    prosthesis_stiffness (N m/rad), prosthesis_damping (N m s/rad),
     alignment_flexion, alignment_abduction, alignment_rotation (rad), alignment_ap, alignment_ml (m)."""
 
     muscle_names: tuple[str, ...] = ()
@@ -157,6 +161,24 @@ class Gait3D:
         "force_length": "force-length factors f(l_CE) (92)",
         "com": "whole-body centre of mass in ground (3, m)",
     }
+    # Joint loads (joint_loads.py): the total intersegmental load the parent side exerts on the
+    # child through the joint (muscles included, as generalized forces), moment about the joint
+    # centre (origin of the child offset frame); side s in (r, l).
+    for _s in ("r", "l"):
+        OUTPUT_DOC.update({
+            f"hip_load_ground_{_s}": "hip load on femur_s: [F xyz (N), M xyz (N m) about the hip centre], ground axes",
+            f"hip_load_femur_{_s}": "the same in femur_s axes (x anterior, y up, z right)",
+            f"hip_force_{_s}": "resultant hip force |F| (N)",
+            f"hip_force_per_kg_{_s}": "|F| / body mass (N/kg; Table IV 'N/BW', BW in kg)",
+            f"knee_load_ground_{_s}": "knee load on the tibia side: [F (N), M (N m) about the knee centre], ground axes",
+            f"knee_load_femur_{_s}": "the same in femur_s axes (the text's reference frame, section 4.2.3)",
+            f"knee_load_tibia_{_s}": "the same in the knee's child frame (tibia_s; before the alignment transform)",
+            f"knee_force_{_s}": "resultant knee force |F| (N)",
+            f"knee_force_per_kg_{_s}": "|F| / body mass (N/kg)",
+            f"knee_abduction_moment_{_s}": "abduction (valgus) moment on the tibia about femur x (N m): -Mx right, +Mx left",
+            f"knee_abduction_moment_per_kg_m_{_s}": "knee_abduction_moment / (body mass x height) (N m/(kg m); Table IV x100)",
+        })
+    del _s
 
     def __init__(self, prosthesis_side: str | None = None, model_path: str = HAMNER_PATH,
                  fits: pf.PathFits | None = None, arm_torque_limit_nm: float = ARM_TORQUE_LIMIT_NM):
@@ -229,10 +251,12 @@ class Gait3D:
 
     # ------------------------------------------------------------------ parameters
     def reference_parameters(self) -> np.ndarray:
-        """p of the unscaled model (mu = lambda = 1, file muscle values, width^2 = KshapeActive,
-        prosthesis 600 N m/rad and 15 N m s/rad, no misalignment; removed muscles F_iso 1e-4)."""
+        """p of the unscaled model (mu = lambda = 1, v0 = 1e-4 m/s, file muscle values, width^2 =
+        KshapeActive, prosthesis 600 N m/rad and 15 N m s/rad, no misalignment; removed muscles F_iso
+        1e-4)."""
         mp = self.muscle_file
-        values = {"mass_scale": 1.0, "length_scale": 1.0, "fiso_n": mp.fiso_n.copy(), "lceopt_m": mp.lceopt_m,
+        values = {"mass_scale": 1.0, "length_scale": 1.0, "friction_velocity_m_per_s": FRICTION_VELOCITY_M_PER_S,
+                  "fiso_n": mp.fiso_n.copy(), "lceopt_m": mp.lceopt_m,
                   "see_slack_m": mp.lslack_see_m, "vmax_lceopt_per_s": mp.vmax_lceopt_per_s,
                   "t_act_s": mp.t_act_s, "t_deact_s": mp.t_deact_s, "width_sq": mp.width ** 2,
                   "prosthesis_stiffness": 600.0 if self.prosthesis_side else 0.0,
@@ -322,7 +346,7 @@ class Gait3D:
         pos_ref, vel_ref = point_kinematics(self.body_model, q_ref, v_ref, self.contact_points)
         pos, vel = lam * pos_ref, lam * vel_ref
         bw = mu * self.model_mass_kg * float(np.linalg.norm(self.gravity))
-        forces = bw * contact_force(pos, vel, ContactParameters(body_weight_n=1.0))
+        forces = bw * contact_force(pos, vel, ContactParameters(body_weight_n=1.0), P["friction_velocity_m_per_s"])
         external = [(pt.body, pt.location_m, forces[:, i] / (mu * lam)) for i, pt in enumerate(self.contact_points)]
 
         tau_ref = dyn.inverse_dynamics(self.body_model, q_ref, v_ref, a_ref, external, gravity=g_ref)
@@ -373,6 +397,7 @@ class Gait3D:
             "lce_m": st.l_ce_m, "vce_m_per_s": st.v_ce_m_per_s, "force_length": st.force_length,
             "com": lam * com_ref / self.model_mass_kg,
         }
+        out.update(self._joint_load_outputs(q_ref, v_ref, a_ref, external, g_ref, mu, lam))
         args, names = [x, xdot, u, p], ["x", "xdot", "u", "p"]
         self.dynamics = ca.Function("gait3d_dynamics", args, [f], names, ["f"])
         self.output_names = list(out)
@@ -385,6 +410,31 @@ class Gait3D:
         energy = (mu * lam ** 2 * dyn.kinetic_energy(self.body_model, q_ref, v_ref)
                   + mu * lam * dyn.potential_energy(self.body_model, q_ref))
         self.energy = ca.Function("gait3d_energy", [q, v, p], [energy], ["q", "v", "p"], ["energy"])
+
+    def _joint_load_outputs(self, q_ref, v_ref, a_ref, external, g_ref, mu, lam) -> dict:
+        """The joint-load outputs (OUTPUT_DOC) of the scaled body by similarity: the reference
+        body's loads at (q~, v~, a~) with g / lambda and the forces / (mu lambda), then forces x
+        mu lambda and moments x mu lambda^2 (directions are scale-free)."""
+        joints = [f"{j}_{s}" for s in ("r", "l") for j in ("hip", "knee")]
+        loads = jl.joint_loads(self.body_model, q_ref, v_ref, a_ref, external, gravity=g_ref, joints=joints)
+        mass, height = mu * self.model_mass_kg, lam * self.reference_height_m
+        out = {}
+        for side in ("r", "l"):
+            for j in ("hip", "knee"):
+                load = loads[f"{j}_{side}"]
+                frames = {"ground": "ground", "femur": "child" if j == "hip" else "parent"}
+                if j == "knee":
+                    frames["tibia"] = "child"
+                for label, frame in frames.items():
+                    out[f"{j}_load_{label}_{side}"] = ca.vertcat(mu * lam * getattr(load, f"force_{frame}"),
+                                                                mu * lam ** 2 * getattr(load, f"moment_{frame}"))
+                resultant = mu * lam * ca.norm_2(load.force_ground)
+                out[f"{j}_force_{side}"] = resultant
+                out[f"{j}_force_per_kg_{side}"] = resultant / mass
+            abduction = jl.abduction_moment(mu * lam ** 2 * loads[f"knee_{side}"].moment_parent[0], side)
+            out[f"knee_abduction_moment_{side}"] = abduction
+            out[f"knee_abduction_moment_per_kg_m_{side}"] = abduction / (mass * height)
+        return out
 
     # ------------------------------------------------------------------ interface
     def structure_key(self) -> tuple:
@@ -400,6 +450,15 @@ class Gait3D:
             from gaitstudy.model.osim.gait3d_interface import collocation_spec
             self._collocation_spec = collocation_spec(self)
         return self._collocation_spec
+
+    def description(self) -> dict:
+        """The model as a solution records it (as `Gait2D.description`): height lambda x reference
+        height and mass mu x model mass of p0."""
+        P = self.param_layout.unpack(np.asarray(self.p0, dtype=float))
+        return {"actuation": "muscles", "prosthesis_side": self.prosthesis_side,
+                "height_m": float(P["length_scale"][0]) * self.reference_height_m,
+                "mass_kg": float(P["mass_scale"][0]) * self.model_mass_kg,
+                "parameter_names": self.param_layout.names()}
 
     def _p(self, p):
         return self.p0 if p is None else p

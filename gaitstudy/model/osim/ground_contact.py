@@ -126,10 +126,10 @@ def _matrix(values):
     return ca.DM(arr.reshape(-1, 1) if arr.ndim < 2 else arr)
 
 
-def contact_force(position, velocity, c: ContactParameters):
+def contact_force(position, velocity, c: ContactParameters, friction_velocity=None):
     """Ground reaction forces (N) on points at ``position`` (m) moving with ``velocity`` (m/s),
     both 3 x n (rows x, y, z in ground; a 3-vector for one point). Returns 3 x n (F_x, F_y, F_z),
-    eq 4.2-4.5."""
+    eq 4.2-4.5; ``friction_velocity`` (m/s, may be symbolic) replaces c's v0 when given."""
     position, velocity = _matrix(position), _matrix(velocity)
     if position.shape[0] != 3 or velocity.shape != position.shape:
         raise ValueError(f"position and velocity must both be 3 x n, got {position.shape} and "
@@ -138,7 +138,7 @@ def contact_force(position, velocity, c: ContactParameters):
     xdot, ydot, zdot = velocity[0, :], velocity[1, :], velocity[2, :]
     d = 0.5 * (ca.sqrt(y ** 2 + c.transition_m ** 2) - y)
     fy = c.stiffness_n_per_m * d * (1.0 - c.damping_s_per_m * ydot)
-    v0sq = c.friction_velocity_m_per_s ** 2
+    v0sq = (c.friction_velocity_m_per_s if friction_velocity is None else friction_velocity) ** 2
     fx = -c.friction * fy * xdot / ca.sqrt(xdot ** 2 + v0sq)
     fz = -c.friction * fy * zdot / ca.sqrt(zdot ** 2 + v0sq)
     return ca.vertcat(fx, fy, fz)

@@ -58,7 +58,7 @@ def state(model, rng, p=None, ty=1.0, tendon=None):
 
 
 def test_dimensions_and_names(able, tta):
-    assert (able.nx, able.nu, able.np) == (250, 102, 2 + 7 * 92 + 7)
+    assert (able.nx, able.nu, able.np) == (250, 102, 3 + 7 * 92 + 7)
     assert len(able.coordinates) == 33 and len(able.muscles) == 92
     assert able.state_names[0] == "q_pelvis_tilt" and able.state_names[able.S.start] == "s_glut_med1_r"
     assert able.control_names[-1] == "tau_pro_sup_l"
@@ -123,6 +123,22 @@ def test_contact_forces_match_ground_contact(able):
     f = np.asarray(force)
     np.testing.assert_allclose(out["grf"], np.concatenate([f[:, :8].sum(1), f[:, 8:].sum(1)]), rtol=1e-10, atol=1e-9)
     np.testing.assert_allclose(out["grf_bw"] * able.body_weight(), out["grf"], rtol=1e-12)
+
+
+@pytest.mark.parametrize("v0", [1e-4, 0.1])
+def test_friction_velocity_comes_from_p(able, v0):
+    """Standing feet sliding forward at 0.01 m/s (pelvis_tx velocity): F_x = -mu F_y xdot /
+    sqrt(xdot^2 + v0^2) per foot (eq 4.4) with the v0 of p (p0: 1e-4 m/s)."""
+    from gaitstudy.model.osim.standing import initial_guess
+    p = able.p0.copy()
+    assert p[able.param_layout.slices()["friction_velocity_m_per_s"]] == 1e-4
+    p[able.param_layout.slices()["friction_velocity_m_per_s"]] = v0
+    x, u = initial_guess(able, p)
+    x[able.nq + able.coordinates.index("pelvis_tx")] = 0.01
+    grf = able.evaluate(x, np.zeros(able.nx), u, p)["grf"]
+    for fx, fy in ((grf[0], grf[1]), (grf[3], grf[4])):
+        assert fy > 100.0
+        assert fx == pytest.approx(-fy * 0.01 / np.hypot(0.01, v0), rel=1e-12)
 
 
 def test_muscle_rows_and_moments(able):
