@@ -196,6 +196,13 @@ class Gait2D:
         return (pr.actuation, self.prosthesis_side, pr.muscles, pr.muscle_constants, pr.contact,
                 pr.passive, pr.gravity_m_per_s2)
 
+    def description(self, p=None) -> dict:
+        """The model as a solution records it: actuation, prosthesis side, height (m), mass (kg) and
+        the names of p's entries (from ``params``: ``p`` is accepted for the protocol, not read)."""
+        return {"actuation": self.params.actuation, "prosthesis_side": self.prosthesis_side,
+                "height_m": self.params.body.height_m, "mass_kg": self.params.body.total_mass_kg,
+                "parameter_names": self.param_layout.names()}
+
     # ------------------------------------------------------------------ numeric helpers
     def _p(self, p):
         return self.p0 if p is None else p
@@ -228,10 +235,11 @@ class Gait2D:
             hi[layout.joint_index(self.prosthesis_side, "ankle")] = 0.0
         return -hi, hi
 
-    def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+    def state_bounds(self, p=None) -> tuple[np.ndarray, np.ndarray]:
         """Generous physical bounds: hip height in [0.5, 1.5] x standing hip height, trunk within
         +-45 deg, joint angles within their range of motion widened by 10 deg, velocities +-50,
-        normalised fibre lengths in [0.2, 2.5], activations in [0, 1]."""
+        normalised fibre lengths in [0.2, 2.5], activations in [0, 1] (from ``params``: ``p`` is
+        accepted for the model protocol and not read)."""
         pas = self.params.passive
         standing_hip = 0.53 * self.params.body.height_m
         lo = np.full(self.nx, -np.inf)
@@ -256,7 +264,8 @@ def planar_collocation_spec(actuation: str) -> CollocationSpec:
     residual rows as state increments over one step h: kinematic and activation rows times h,
     equations of motion times h / M_ii (the mass matrix diagonal of the reference 75 kg / 1.80 m
     body standing upright, so the scale, and with it the compiled NLP, depends on the actuation
-    only), contraction rows (Fiso) unscaled; joint angles q[3:], the legs swapped by
+    only), contraction rows (Fiso) unscaled; joint angles q[3:] (tracked with the four GRF rows against
+    Winter's data, ``ocp.tracking.TRACKED``), the legs swapped by
     `layout.mirror_permutation` (no sign changes in the sagittal plane)."""
     from . import default_parameters
     reference = Gait2D(default_parameters(actuation=actuation))
@@ -285,4 +294,5 @@ def planar_collocation_spec(actuation: str) -> CollocationSpec:
         activations=(layout.ACT.start, layout.ACT.stop) if reference.muscle_driven else None,
         mirror_x=tuple(int(i) for i in mirror["x"]), mirror_u=tuple(int(i) for i in mirror["u"]),
         mirror_x_sign=None, mirror_u_sign=None,
-        point_output_rows=(4, layout.NJ))
+        point_output_rows=(4, layout.NJ),
+        tracked_states=tuple(range(3, layout.NQ)), tracked_grf_rows=tuple(range(4)), tracking_reference="winter")

@@ -18,6 +18,9 @@ a built NLP, which holds no model, still knows it):
                       the model has no half-cycle (symmetric) problems
   mirror_x_sign, mirror_u_sign  +-1 per entry applied after the swap (None: all +1)
   point_output_rows   rows of the point outputs the terms read: (GRF in BW, joint moments)
+  tracked_states, tracked_grf_rows   the states (joint angles) and GRF rows the tracking term
+                      compares with its reference, in the reference's signal order
+  tracking_reference  which reference (``ocp.tracking.reference_data``): winter, gait3d
   unsupported_terms   objective terms the model cannot provide (the structure refuses them)
 
 ``structure_key()`` returns (actuation, prosthesis side, *constants compiled into the Functions).
@@ -48,6 +51,14 @@ class CollocationSpec:
     mirror_u_sign: Optional[tuple]
     point_output_rows: tuple
     unsupported_terms: tuple = ()
+    tracked_states: tuple = ()
+    tracked_grf_rows: tuple = ()
+    tracking_reference: str = ""
+
+    @property
+    def n_tracked(self) -> int:
+        """Signals the tracking term compares: tracked states and GRF rows."""
+        return len(self.tracked_states) + len(self.tracked_grf_rows)
 
     def residual_row_scale(self, step_s: float) -> np.ndarray:
         """Multiplier per residual row: h / d for the rows with a divisor d, 1 for the others."""
@@ -77,10 +88,12 @@ class GaitModel(Protocol):
     dynamics: ca.Function
     outputs: ca.Function
 
-    def state_bounds(self) -> tuple[np.ndarray, np.ndarray]: ...
+    def state_bounds(self, p=None) -> tuple[np.ndarray, np.ndarray]: ...
 
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]: ...
 
     def structure_key(self) -> tuple: ...
 
     def collocation_spec(self) -> CollocationSpec: ...
+
+    def description(self, p=None) -> dict: ...

@@ -5,6 +5,8 @@
   mesh:      the speed chain of a cold start on a coarse mesh (``coarse_nodes`` points per simulated
              interval), then the problem's mesh from its last solution
   epsilon:   the smoothing of a metabolic objective, 1e-2 then 1e-3 (chapter V)
+  friction:  the 3D model's friction velocity v0 (eq 4.4-4.5, in p) from 0.1 m/s down to p's own
+             (1e-4 m/s, section 4.2.1), :func:`friction_continuation`
 
 A solve that starts at a solution (the shipped reference, a guess job's trajectory) uses IPOPT's
 warm-start settings (:func:`warm_settings`); the later steps of a chain keep the problem's own.
@@ -14,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 from typing import Optional
+
+import numpy as np
 
 from ..model.gait2d import Gait2D
 from .problem import DEFAULT_SPEEDS, WARM_START, GaitProblem
@@ -137,4 +141,31 @@ def epsilon_continuation(model: Gait2D, problem: GaitProblem, guess, epsilons=(1
     for eps in epsilons:
         step = replace(problem, metabolic_epsilon=eps)
         chain.append(solve_gait(model, step, guess=chain[-1] if chain else guess))
+    return chain
+
+
+# The steps of a friction continuation before p's own v0 (m/s).  Measured on the 3D model (20 points,
+# tracking + 10 effort + 1e-3 regularisation, 1.13 m/s, from the reference data; CasADi's virtual
+# machine, one job): from the reference straight at 1e-4 or 1e-3, and from an effort-only 0.01 m/s
+# solution to 5e-3 or 1e-3, IPOPT ended in restoration; with these steps every solve succeeded: 239,
+# 85, 108, 152, 87 iterations down to 1e-3 (113, 34, 51, 94, 47 s).
+FRICTION_VELOCITIES = (0.1, 0.03, 0.01, 0.003, 0.001, 3e-4)
+
+
+def friction_continuation(model, problem: GaitProblem, guess, p=None,
+                          velocities=FRICTION_VELOCITIES) -> list[Solution]:
+    """Solve with eq 4.4-4.5's v0 at each of ``velocities`` (those above p's own), then with ``p``
+    (default model.p0) itself, each solve from the previous one (IPOPT's warm-start settings after
+    the first; the first as :func:`speed_continuation` starts).  For a model whose v0 is in p
+    (`Gait3D.with_friction_velocity`).  The chain stops at the first failed solve."""
+    p = model.p0 if p is None else np.asarray(p, dtype=float)
+    own = float(p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
+    steps = [model.with_friction_velocity(v0, p) for v0 in velocities if v0 > own] + [p]
+    chain: list[Solution] = []
+    for step in steps:
+        start = guess if not chain else chain[-1]
+        settings = warm_settings(problem) if starts_at_solution(start) else problem
+        chain.append(solve_gait(model, settings, guess=start, p=step))
+        if not chain[-1].success:
+            break
     return chain

@@ -8,6 +8,10 @@
             Fourier series of the cycle, the left leg the right one half a cycle later (so a half
             cycle meets the left/right periodicity of eq 5.27c), hip height and velocities as for
             winter (:func:`random_gait`);
+  reference_data: the model's tracking reference at the points: Winter's data (winter) for the
+            planar model; for the 3D model its reference's 17 angles, the body lowered until the
+            vertical GRF at rest is the reference's, activations 0.05 (`model.osim.gait_guess`),
+            full cycles, the problem's duration or the reference's (:func:`reference_data`);
   previous: a solution's trajectory resampled in cycle phase to the problem's points;
   reference: the able-bodied solution shipped in gaitstudy/data/reference_gait.npz (60 points, full
             cycle, 1.80 m, 1.325 m/s; see gaitstudy/data/README.md) resampled in cycle phase to the
@@ -118,6 +122,27 @@ def winter(model: Gait2D, problem: GaitProblem, speed: float) -> Trajectory:
             X[layout.LCE, i] = model.slack_fibre_lengths(X[:, i])
         X[layout.ACT] = GUESS_EXCITATION * model.control_bounds()[1][:, None]
     return Trajectory(X, _controls(model, n), T, speed)
+
+
+def reference_data(model, problem: GaitProblem, speed: float) -> Trajectory:
+    """The model's tracking reference as a guess (module docstring)."""
+    source = model.collocation_spec().tracking_reference
+    if source == "winter":
+        return winter(model, problem, speed)
+    if source != "gait3d":
+        raise ValueError("the model has no tracking reference to start from")
+    if problem.cycle != "full":
+        raise ValueError("the 3D reference guess is a full cycle")
+    from ..model.osim.gait_guess import gait_guess
+    from .tracking import gait3d_data
+    data = gait3d_data(np.arange(problem.nodes) / problem.nodes)
+    T = data.duration_s if problem.duration_s is None else problem.duration_s
+    names = model.collocation_spec().tracked_states
+    n_angles = len(names)
+    angles = {model.coordinates[i]: data.mean[:, k] for k, i in enumerate(names)}
+    grf = data.mean[:, n_angles:]
+    X, U = gait_guess(model, model.p0, angles, T, speed, vertical_bw=grf[:, 1] + grf[:, 4])
+    return Trajectory(X, U, T, speed)
 
 
 def random(model: Gait2D, problem: GaitProblem, speed: float, seed: int) -> Trajectory:

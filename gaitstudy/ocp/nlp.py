@@ -3,8 +3,8 @@ no model and no problem), and the pure functions that give one job's numbers to 
 
 NLP parameters P (so one built solver serves every job of the same structure):
   model (the model's p: subject, muscles, prosthesis, alignment) | speed (m/s) | weights (one per
-  weighted term) | upper_bounds (one per constrained term) | track_mean, track_sd (10 x N, column-major)
-  | duration_mean, duration_sd (s)
+  weighted term) | upper_bounds (one per constrained term) | track_mean, track_sd (K x N, column-major;
+  K the model's tracked signals, ``CollocationSpec.n_tracked``: 10 planar) | duration_mean, duration_sd (s)
 Constraints g: the dynamics residual at every collocation point, each row multiplied by
 ``residual_row_scale`` (so IPOPT sees O(1) numbers); the trapezoid integration defects; J_t - eps_t <= 0
 per constrained term.  IPOPT's variables are z / ``variable_scale``.  The model (any
@@ -34,7 +34,7 @@ from . import objectives, point_blocks
 from .problem import GaitProblem
 from .solution import SIGNALS
 from .structure import MetabolicMuscles, NLPStructure, model_part, structure_of
-from .tracking import TRACKED, TrackingData, winter_data
+from .tracking import TrackingData, reference_data
 from .transcription import DecisionLayout, Periodicity, collocate, collocation_phases, cycle_fraction
 
 NOMINAL_CYCLE_S = 1.14
@@ -67,7 +67,7 @@ def body_mass(blocks: dict):
 
 def parameter_layout(s: NLPStructure) -> ParameterLayout:
     """The blocks of P (module docstring)."""
-    k = len(TRACKED) * s.nodes
+    k = s.collocation.n_tracked * s.nodes
     return ParameterLayout((("model", s.np), ("speed", 1), ("weights", len(s.weighted)),
                             ("upper_bounds", len(s.constrained)), ("track_mean", k), ("track_sd", k),
                             ("duration_mean", 1), ("duration_sd", 1)))
@@ -223,10 +223,10 @@ def _terms(s: NLPStructure, periodicity, X, U, Uc, Xc, grf, moments, edot, T, pa
     out = {}
     for term in s.terms:
         if term == "tracking":
-            a0, a1 = s.collocation.joint_angles
-            signals = ca.vertcat(Xc[a0:a1, :], grf)
-            mean = ca.reshape(par["track_mean"], len(TRACKED), n)
-            sd = ca.reshape(par["track_sd"], len(TRACKED), n)
+            spec = s.collocation
+            signals = ca.vertcat(Xc[list(spec.tracked_states), :], grf[list(spec.tracked_grf_rows), :])
+            mean = ca.reshape(par["track_mean"], spec.n_tracked, n)
+            sd = ca.reshape(par["track_sd"], spec.n_tracked, n)
             out[term] = objectives.tracking(signals, mean, sd, T, par["duration_mean"], par["duration_sd"])
         elif term == "effort":
             if s.effort_of == "activations":
@@ -256,23 +256,24 @@ def check_structure(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem) -> No
 
 def parameter_vector(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem, speed: float | None = None,
                      weights: dict | None = None, upper_bounds: dict | None = None,
-                     tracking: TrackingData | None = None) -> np.ndarray:
-    """P for one job: model.p0; ``speed`` (default problem.speed_m_per_s); problem.weights and
-    problem.upper_bounds updated by ``weights`` and ``upper_bounds``; Winter's data at the
-    collocation phases unless ``tracking`` is given."""
+                     tracking: TrackingData | None = None, p: np.ndarray | None = None) -> np.ndarray:
+    """P for one job: ``p`` (default model.p0); ``speed`` (default problem.speed_m_per_s); problem.weights and
+    problem.upper_bounds updated by ``weights`` and ``upper_bounds``; the model's tracking reference
+    (Winter's data for the planar model) at the collocation phases unless ``tracking`` is given."""
     check_structure(nlp, model, problem)
     weights = {**problem.weights, **(weights or {})}
     upper_bounds = {**problem.upper_bounds, **(upper_bounds or {})}
-    data = tracking or winter_data(collocation_phases(problem))
+    reference = nlp.structure.collocation.tracking_reference  # "": the model tracks nothing
+    data = tracking or (reference_data(reference, collocation_phases(problem)) if reference else None)
     values = {
-        "model": model.p0,
+        "model": model.p0 if p is None else p,
         "speed": problem.speed_m_per_s if speed is None else speed,
         "weights": [weights[t] for t in nlp.structure.weighted],
         "upper_bounds": [upper_bounds[t] for t in nlp.structure.constrained],
-        "track_mean": data.mean.T.ravel(order="F"),
-        "track_sd": data.sd.T.ravel(order="F"),
-        "duration_mean": data.duration_s,
-        "duration_sd": data.duration_sd_s,
+        "track_mean": data.mean.T.ravel(order="F") if data else [],
+        "track_sd": data.sd.T.ravel(order="F") if data else [],
+        "duration_mean": data.duration_s if data else 0.0,
+        "duration_sd": data.duration_sd_s if data else 0.0,
     }
     layout_ = nlp.params
     P = np.zeros(layout_.size)
@@ -281,10 +282,11 @@ def parameter_vector(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem, spee
     return P
 
 
-def point_bounds(model: GaitModel, problem: GaitProblem) -> tuple[np.ndarray, ...]:
-    """(x lower, x upper, u lower, u upper) at one point: the model's bounds, problem.bounds override
-    by name (KeyError for a name that is neither a state nor a control)."""
-    xlo, xhi = model.state_bounds()
+def point_bounds(model: GaitModel, problem: GaitProblem, p: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
+    """(x lower, x upper, u lower, u upper) at one point: the model's bounds (for ``p``, default
+    model.p0), problem.bounds override by name (KeyError for a name that is neither a state nor a
+    control)."""
+    xlo, xhi = model.state_bounds(p)
     ulo, uhi = model.control_bounds()
     for name, (lo, hi) in problem.bounds.items():
         if name in model.state_names:
@@ -298,12 +300,14 @@ def point_bounds(model: GaitModel, problem: GaitProblem) -> tuple[np.ndarray, ..
     return xlo, xhi, ulo, uhi
 
 
-def variable_bounds(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem) -> tuple[np.ndarray, np.ndarray]:
-    """Bounds on z: the model's state and control bounds (problem.bounds override by name) at every
-    point, the forward coordinate (hip x, pelvis_tx) at point 0 pinned to 0, the duration fixed or within duration_bounds_s."""
+def variable_bounds(nlp: BuiltNLP, model: GaitModel, problem: GaitProblem,
+                    p: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds on z: the model's state and control bounds for ``p`` (problem.bounds override by name)
+    at every point, the forward coordinate (hip x, pelvis_tx) at point 0 pinned to 0, the duration
+    fixed or within duration_bounds_s."""
     check_structure(nlp, model, problem)
     n = problem.nodes
-    xlo, xhi, ulo, uhi = point_bounds(model, problem)
+    xlo, xhi, ulo, uhi = point_bounds(model, problem, p)
     Xlo, Xhi = np.tile(xlo[:, None], n), np.tile(xhi[:, None], n)
     forward = nlp.structure.collocation.forward_index
     Xlo[forward, 0] = Xhi[forward, 0] = 0.0

@@ -32,12 +32,19 @@ import casadi as ca
 
 from ..model.codegen import compile_function
 
+# Blocks larger than this (SX instructions) stay in the virtual machine: gcc's memory grows faster
+# than the source.  Measured: the planar blocks have 2.5k-39k instructions (compiled in seconds); the
+# 3D model's point Jacobian, 560k instructions (14.9 MB of C), took more than 23 GB in gcc -O1 and
+# -O0 alike before it was stopped; its Hessian has 1.04M.  Its value blocks (18k-52k) compile.
+MAX_COMPILED_INSTRUCTIONS = 100_000
+
 
 def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Function]:
     """From ``point(y, p) -> (F, Q)``: ``value(y, p) -> (F, Q)``, ``value_q(y, p) -> Q``,
     ``jacobian(y, p) -> (dF/dy, dQ/dy)``, ``vjp_q(y, p, mu_Q) -> (dQ/dy)' mu_Q`` and
     ``hessian(y, p, mu_F, mu_Q) -> (d2 w/dy2, dw/dy, dQ/dy)`` with w = mu_F' F + mu_Q' Q (SX; C with
-    ``compile``, unless the cache cannot be written or the compiler fails: then SX, with a warning)."""
+    ``compile`` for blocks of at most MAX_COMPILED_INSTRUCTIONS, unless the cache cannot be written
+    or the compiler fails: then SX, with a warning)."""
     y, p = ca.SX.sym("y", point.size1_in(0)), ca.SX.sym("p", point.size1_in(1))
     F, Q = point(y, p)
     mu_f, mu_q = ca.SX.sym("mu_F", F.shape[0]), ca.SX.sym("mu_Q", Q.shape[0])
@@ -50,11 +57,12 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         "hessian": ca.Function("point_hessian", [y, p, mu_f, mu_q],
                                [weighted_h, weighted_g, ca.jacobian(Q, y)]),
     }
-    if not compile:
+    small = [k for k, f in functions.items() if f.n_instructions() <= MAX_COMPILED_INSTRUCTIONS]
+    if not compile or not small:
         return functions
     try:  # gcc runs in parallel: the Hessian's 4-5 s beside the other four (measured: 6.2 -> 4.7 s)
-        with ThreadPoolExecutor(max_workers=len(functions)) as pool:
-            return dict(zip(functions, pool.map(compile_function, functions.values())))
+        with ThreadPoolExecutor(max_workers=len(small)) as pool:
+            return {**functions, **dict(zip(small, pool.map(compile_function, [functions[k] for k in small])))}
     except (OSError, subprocess.CalledProcessError) as exc:  # no writable cache, or the compiler failed
         warnings.warn(f"point blocks not compiled ({exc}); they run in CasADi's virtual machine")
         return functions

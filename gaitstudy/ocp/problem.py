@@ -18,7 +18,8 @@ METABOLIC_PER = ("distance", "time")
 EFFORT_OF = ("excitations", "activations")  # effort of eq 3.2 (controls u) or eq 5.26 (activations a)
 HESSIANS = ("exact", "limited-memory", "auto")
 MUMPS_SCALINGS = (0, 1, 7, 8, 77)  # the values of MUMPS's ICNTL(8) for a symmetric matrix (SolverSettings)
-COLD_STARTS = ("standing", "random", "random_gait", "winter")  # guesses that solve nothing (SolverSettings.for_start)
+# guesses that solve nothing (SolverSettings.for_start)
+COLD_STARTS = ("standing", "random", "random_gait", "winter", "reference_data")
 DEFAULT_SPEEDS = (0.5, 0.9)  # m/s, the speed continuation before the problem's speed (ocp.continuation)
 
 

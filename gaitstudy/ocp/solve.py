@@ -40,9 +40,9 @@ def gait_nlp(model: Gait2D, problem: GaitProblem, start="standing") -> GaitNLP:
 
 def make_guess(model: Gait2D, problem: GaitProblem, kind, seed: int = 0,
                speed: float | None = None) -> Trajectory:
-    """'standing', 'winter', 'random' or 'random_gait' (seeded by ``seed``), 'reference' (the shipped solution,
-    scaled), a Trajectory or a Solution (resampled to the problem's nodes), at ``speed`` (m/s,
-    default problem.speed_m_per_s)."""
+    """'standing', 'winter', 'reference_data', 'random' or 'random_gait' (seeded by ``seed``),
+    'reference' (the shipped solution, scaled), a Trajectory or a Solution (resampled to the problem's
+    nodes), at ``speed`` (m/s, default problem.speed_m_per_s)."""
     speed = problem.speed_m_per_s if speed is None else speed
     if isinstance(kind, Solution):
         kind = Trajectory(kind.X, kind.U, kind.T, kind.speed_m_per_s)
@@ -50,27 +50,29 @@ def make_guess(model: Gait2D, problem: GaitProblem, kind, seed: int = 0,
         return guesses.resample(kind, problem.nodes, speed, problem.cycle == "half")
     if kind in guesses.RANDOM_GUESSES:
         return getattr(guesses, kind)(model, problem, speed, seed)
-    makers = {"standing": guesses.standing, "winter": guesses.winter, "reference": guesses.reference}
+    makers = {"standing": guesses.standing, "winter": guesses.winter, "reference": guesses.reference,
+              "reference_data": guesses.reference_data}
     if kind not in makers:
-        raise ValueError(f"unknown initial guess {kind!r}; use standing, winter, random, random_gait, reference "
-                         "or a solution")
+        raise ValueError(f"unknown initial guess {kind!r}; use standing, winter, reference_data, random, "
+                         "random_gait, reference or a solution")
     return makers[kind](model, problem, speed)
 
 
 def solve_gait(model: Gait2D, problem: GaitProblem, guess="standing", seed: int = 0,
                speed: float | None = None, weights: dict | None = None,
-               upper_bounds: dict | None = None) -> Solution:
-    """Solve ``problem`` for ``model`` (its p: subject, prosthesis, alignment) from ``guess``, at
-    ``speed`` (default problem.speed_m_per_s), with problem.weights / upper_bounds updated by
-    ``weights`` / ``upper_bounds``.  A ``hessian: auto`` is resolved for ``guess`` first."""
+               upper_bounds: dict | None = None, p: np.ndarray | None = None) -> Solution:
+    """Solve ``problem`` for ``model`` (its p: subject, prosthesis, alignment; ``p`` replaces model.p0)
+    from ``guess``, at ``speed`` (default problem.speed_m_per_s), with problem.weights / upper_bounds
+    updated by ``weights`` / ``upper_bounds``.  A ``hessian: auto`` is resolved for ``guess`` first."""
     view = gait_nlp(model, problem, guess)
     nlp, problem = view.built, view.problem
     speed = problem.speed_m_per_s if speed is None else speed
     start = make_guess(model, problem, guess, seed, speed)
     V = _derivative_guess(nlp, problem, start, speed) if nlp.decision.has_derivatives else None
-    P = parameter_vector(nlp, model, problem, speed, weights, upper_bounds)
+    p = model.p0 if p is None else np.asarray(p, dtype=float)
+    P = parameter_vector(nlp, model, problem, speed, weights, upper_bounds, p=p)
     result = run_ipopt(nlp, nlp.decision.pack(start.X, start.U, V, start.T), P,
-                       variable_bounds(nlp, model, problem))
+                       variable_bounds(nlp, model, problem, p))
     X, U, V, T = nlp.decision.unpack(result.z)
     signals = {k: np.asarray(v) for k, v in nlp.signal_function(z=result.z, P=P).items()}
     used = {**problem.weights, **(weights or {})}
@@ -79,10 +81,8 @@ def solve_gait(model: Gait2D, problem: GaitProblem, guess="standing", seed: int 
         iterations=result.iterations, wall_time_s=result.wall_time_s, objective=result.objective,
         terms=result.terms, weights={t: float(used[t]) for t in nlp.structure.weighted},
         problem=json.loads(json.dumps(asdict(problem))),
-        model={"actuation": model.params.actuation, "prosthesis_side": model.prosthesis_side,
-               "height_m": model.params.body.height_m, "mass_kg": model.params.body.total_mass_kg,
-               "parameter_names": model.param_layout.names()},
-        model_p=np.asarray(model.p0), speed_m_per_s=float(speed), signals=signals, stats=result.stats)
+        model=model.description(p),
+        model_p=p, speed_m_per_s=float(speed), signals=signals, stats=result.stats)
 
 
 def _derivative_guess(nlp: BuiltNLP, problem: GaitProblem, traj: Trajectory, speed: float) -> np.ndarray:

@@ -1,4 +1,5 @@
-"""Winter's normal-walking data (shipped in gaitstudy/data) as tracking targets at the collocation points.
+"""Tracking targets at the collocation points: Winter's normal-walking data (shipped in gaitstudy/data)
+for the planar model, the 3D reference (:func:`gait3d_data`) for the 3D model.
 
 Ten signals, in TRACKED order: right and left hip, knee, ankle angle (rad, model convention: knee
 flexion negative) and right and left horizontal and vertical GRF (body weights).  The left signals of
@@ -72,4 +73,31 @@ def winter_data(phases) -> TrackingData:
         duration_s=scalars["dur"]["mean"],
         duration_sd_s=scalars["dur"]["sd"],
         speed_m_per_s=scalars["speed"]["mean"],
+    )
+
+
+def reference_data(name: str, phases) -> TrackingData:
+    """The tracking reference ``name`` of a model's `CollocationSpec` at cycle phases ``phases``:
+    winter (:func:`winter_data`) or gait3d (`model.osim.reference_gait3d`, the 3D model's 17 angles
+    and 6 GRF components)."""
+    if name == "winter":
+        return winter_data(phases)
+    if name == "gait3d":
+        return gait3d_data(phases)
+    raise ValueError(f"no tracking reference {name!r} (winter, gait3d)")
+
+
+def gait3d_data(phases) -> TrackingData:
+    """The 3D reference (`model.osim.reference_gait3d`) at ``phases``: 17 angles then 6 GRF
+    components (its order), their SDs; the duration's SD is Winter's (0.05 s: one subject's two
+    strides give no usable spread)."""
+    from ..model.osim.reference_gait3d import load_gait3d_reference
+    ref = load_gait3d_reference().at(phases)
+    return TrackingData(
+        phases=np.asarray(phases, dtype=float),
+        mean=np.vstack([ref.angles_mean_rad, ref.grf_mean_bw]).T,
+        sd=np.vstack([ref.angles_sd_rad, ref.grf_sd_bw]).T,
+        duration_s=ref.duration_s,
+        duration_sd_s=_tables()[1]["dur"]["sd"],
+        speed_m_per_s=ref.speed_m_per_s,
     )

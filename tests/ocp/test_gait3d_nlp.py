@@ -13,6 +13,7 @@ import pytest
 from gaitstudy.model.interface import GaitModel
 from gaitstudy.model.osim import kinematics as kin
 from gaitstudy.model.osim.gait3d import Gait3D
+from gaitstudy.model.osim.reference_gait3d import TRACKED_ANGLES, load_gait3d_reference
 from gaitstudy.model.osim.standing import initial_guess
 from gaitstudy.ocp.nlp import (NOMINAL_CYCLE_S, build, parameter_vector, residual_row_scale, variable_bounds,
                                variable_scale)
@@ -99,10 +100,33 @@ def test_bounds_pin_pelvis_tx_and_signals(model, problem, built):
     assert signals["grf_bw"].shape == (6, NODES)
 
 
-@pytest.mark.parametrize("weights", [{"tracking": 1.0}, {"metabolic": 1.0}])
+def test_tracking_is_eq_4_14b_against_the_3d_reference(model):
+    """The tracking term at the guess equals eq 4.14b computed here from the reference: the 17 angles
+    of TRACKED_ANGLES and the 6 GRF rows, each over its SD, mean over the points, plus the duration
+    term, over N_track + 1 = 24."""
+    solver = dataclasses.replace(SolverSettings(), compile=False)
+    problem = GaitProblem(nodes=NODES, weights={"tracking": 1.0}, speed_m_per_s=SPEED, solver=solver)
+    built = build(structure_of(model, problem), model)
+    X, U = _guess(model)
+    z = built.decision.pack(X, U, None, DURATION)
+    P = parameter_vector(built, model, problem)
+    term = float(built.term_function(z=z, P=P)["tracking"])
+    ref = load_gait3d_reference().at(np.arange(NODES) / NODES)
+    h = DURATION / NODES
+    X_prev = np.roll(X, 1, axis=1)
+    X_prev[model.coordinates.index("pelvis_tx"), 0] -= SPEED * DURATION
+    grf = np.column_stack([model.evaluate(X[:, i], (X[:, i] - X_prev[:, i]) / h, U[:, i])["grf_bw"]
+                           for i in range(NODES)])
+    angles = X[[model.coordinates.index(c) for c in TRACKED_ANGLES]]
+    z2 = np.vstack([(angles - ref.angles_mean_rad) / ref.angles_sd_rad, (grf - ref.grf_mean_bw) / ref.grf_sd_bw]) ** 2
+    expected = (z2.sum() / NODES + ((DURATION - ref.duration_s) / 0.05) ** 2) / 24
+    assert term == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("weights", [{"asymmetry": 1.0}, {"metabolic": 1.0}])
 def test_terms_the_3d_model_cannot_provide_are_refused(model, weights):
     with pytest.raises(ProblemError, match="not available"):
-        structure_of(model, GaitProblem(nodes=NODES, weights=weights))
+        structure_of(model, GaitProblem(nodes=2 * NODES, weights=weights))
 
 
 def _mirrored(v, perm, sign):

@@ -109,6 +109,29 @@ def test_compiled_blocks_give_the_virtual_machine_values(tmp_path, monkeypatch):
     _assert_same_functions(compiled, plain, *_point(plain, model, problem, seed=1))
 
 
+@pytest.mark.skipif(not compiler_available(), reason="no C compiler")
+def test_blocks_above_the_instruction_limit_stay_in_the_virtual_machine(tmp_path, monkeypatch):
+    """With the limit between the planar value (4.7k) and Jacobian (13.9k) blocks, only the smaller
+    blocks become libraries; the NLP's derivatives are the same."""
+    from gaitstudy.ocp import nlp, point_blocks
+    monkeypatch.setenv("GAITSTUDY_CACHE", str(tmp_path))
+    monkeypatch.setattr(point_blocks, "MAX_COMPILED_INSTRUCTIONS", 10_000)
+    problem, kind = CASES["backward_euler, tracking + effort"]
+    model = _model(kind)
+    compiled_problem = replace(problem, solver=SolverSettings(compile=True))
+    s = structure_of(model, compiled_problem)
+    blocks = point_blocks.point_derivatives(nlp._point_function(s, model), compile=True)
+    sizes = point_blocks.point_derivatives(nlp._point_function(s, model), compile=False)
+    for name, block in blocks.items():
+        small = sizes[name].n_instructions() <= 10_000
+        assert block.is_a("SXFunction") != small, name
+    libraries = {path.name.rsplit("_", 1)[0] for path in (tmp_path / "codegen").glob("*.so")}
+    assert libraries == {f.name() for k, f in sizes.items() if f.n_instructions() <= 10_000}
+    assert "point_hessian" not in libraries and "point_value" in libraries
+    plain = build(structure_of(model, problem), model)
+    _assert_same_functions(build(s, model), plain, *_point(plain, model, problem, seed=2))
+
+
 def _assert_same_functions(built, reference, x, P, lam_f, lam_g):
     for name, args in (("nlp_grad_f", (x, P)), ("nlp_jac_g", (x, P)), ("nlp_hess_l", (x, P, lam_f, lam_g))):
         got = built.solver.get_function(name)(*args)

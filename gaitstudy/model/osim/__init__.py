@@ -6,6 +6,7 @@
   functions        Constant, LinearFunction and SimmSpline as OpenSim evaluates them
   kinematics       body poses, stations and velocities as CasADi expressions; welded coordinates
   dynamics         inverse dynamics (recursive Newton-Euler, eq 4.1) and the mass matrix
+  joint_loads      the intersegmental loads transmitted across the joints (hip, knee outcomes)
   paths            muscle-path lengths from the path points (exact geometry)
   path_fits        polynomial fits of the path lengths (eq 4.11), made once per model file and cached
   pennated_muscle  the pennated Hill-type muscle, eqs 4.6-4.10
@@ -15,5 +16,7 @@
   gait3d           the assembled model: implicit dynamics f(x, xdot, u, p) = 0 and outputs
   gait3d_interface what the collocation core reads from it (model.interface.CollocationSpec)
   standing         static standing of the 3D model
+  gait_guess       initial guesses of the states from joint angles
+  reference_gait3d the tracking reference of the 3D gait problem (eq 4.14b)
 OpenSim itself is never imported: it is the reference the tests compare with
 (tools/opensim_reference/)."""

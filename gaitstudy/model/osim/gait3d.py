@@ -302,6 +302,15 @@ class Gait3D:
             values[name] = float(value)
         return self.pack(values)
 
+    def with_friction_velocity(self, v0_m_per_s: float, p=None) -> np.ndarray:
+        """``p`` (default p0) with eq 4.4-4.5's v0 (m/s) replaced: the steps of a friction
+        continuation (``ocp.continuation.friction_continuation``)."""
+        if not v0_m_per_s > 0:
+            raise ValueError(f"friction velocity must be positive, got {v0_m_per_s!r}")
+        p = np.array(self._p(p), dtype=float)
+        p[self.param_layout.slices()["friction_velocity_m_per_s"]] = v0_m_per_s
+        return p
+
     def body_weight(self, p=None) -> float:
         P = self.param_layout.unpack(np.asarray(self.p0 if p is None else p, dtype=float))
         return float(P["mass_scale"][0]) * self.model_mass_kg * float(np.linalg.norm(self.gravity))
@@ -451,10 +460,10 @@ class Gait3D:
             self._collocation_spec = collocation_spec(self)
         return self._collocation_spec
 
-    def description(self) -> dict:
+    def description(self, p=None) -> dict:
         """The model as a solution records it (as `Gait2D.description`): height lambda x reference
-        height and mass mu x model mass of p0."""
-        P = self.param_layout.unpack(np.asarray(self.p0, dtype=float))
+        height and mass mu x model mass of ``p`` (default p0)."""
+        P = self.param_layout.unpack(np.asarray(self._p(p), dtype=float))
         return {"actuation": "muscles", "prosthesis_side": self.prosthesis_side,
                 "height_m": float(P["length_scale"][0]) * self.reference_height_m,
                 "mass_kg": float(P["mass_scale"][0]) * self.model_mass_kg,

@@ -4,9 +4,12 @@
   state scale          q 1 (rad, m), v 3 (rad/s, m/s; as the planar model), a 1, s the reference
                        l_CE,opt of each muscle (s is in metres, 0.02..0.5 m: IPOPT sees s / l_CE,opt)
   residual rows        as state increments over one nominal step h: dq/dt - v and the activation rows
-                       times h; eq 4.1 times h / M_ii (mass-matrix diagonal of the unscaled reference
-                       body at the default posture q = 0, the xdot-Jacobian's diagonal there; the
-                       contact forces do not depend on xdot); eq 4.6 rows (already / F_iso) unscaled
+                       times h; eq 4.1 times h / max(M_ii, MIN_INERTIA) (mass-matrix diagonal of the
+                       unscaled reference body at the default posture q = 0, the xdot-Jacobian's
+                       diagonal there; the contact forces do not depend on xdot); eq 4.6 rows
+                       (already / F_iso) unscaled.  The floor keeps the light distal joints (mtp
+                       0.0008, pro_sup 0.0013, subtalar 0.008 kg m^2) from reading a 1 N m imbalance
+                       as a velocity jump of 50-1000 rad/s over one step
   signals              joint_angles = q[6:33] and joint_velocities = v[6:33] (every coordinate but
                        the six pelvis ones); activations a
   mirror (half cycles) left and right swapped in the coordinates (``_r`` <-> ``_l``), muscles and
@@ -14,18 +17,21 @@
                        pelvis_rotation, pelvis_tz, lumbar_bending and lumbar_rotation change sign
                        (the paired leg and arm coordinates are defined mirror-symmetrically)
   point outputs        grf_bw (6: R Fx Fy Fz, L Fx Fy Fz), joint_moments (33)
-  not available        tracking (Winter's planar signals are not mapped onto the 3D model),
-                       asymmetry (planar joint order), metabolic (planar parameter layout and Table I)
+  tracking             the 17 angles of `reference_gait3d.TRACKED_ANGLES` and the 6 GRF rows
+                       against the 3D reference (``ocp.tracking.gait3d_data``, eq 4.14b)
+  not available        asymmetry (planar joint order), metabolic (planar parameter layout and Table I)
 """
 from __future__ import annotations
 
 import numpy as np
 
 from gaitstudy.model.interface import CollocationSpec
+from gaitstudy.model.osim.reference_gait3d import TRACKED_ANGLES
 
 VELOCITY_SCALE = 3.0
+MIN_INERTIA = 0.05  # kg m^2 (or kg): the smallest divisor of an eq 4.1 row (module docstring)
 MIRROR_SIGN_FLIPS = ("pelvis_list", "pelvis_rotation", "pelvis_tz", "lumbar_bending", "lumbar_rotation")
-UNSUPPORTED_TERMS = ("tracking", "asymmetry", "metabolic")
+UNSUPPORTED_TERMS = ("asymmetry", "metabolic")
 N_PELVIS = 6
 
 
@@ -69,7 +75,7 @@ def collocation_spec(model) -> CollocationSpec:
     divisors = [None] * nx
     for i in range(nq):
         divisors[i] = 1.0
-        divisors[nq + i] = float(mass_diagonal[nq + i])
+        divisors[nq + i] = max(float(mass_diagonal[nq + i]), MIN_INERTIA)
     for i in range(model.A.start, model.A.stop):
         divisors[i] = 1.0
     mirror = mirror_maps(model)
@@ -81,4 +87,6 @@ def collocation_spec(model) -> CollocationSpec:
         activations=(model.A.start, model.A.stop),
         mirror_x=tuple(int(i) for i in mirror["x"]), mirror_u=tuple(int(i) for i in mirror["u"]),
         mirror_x_sign=tuple(float(v) for v in mirror["x_sign"]), mirror_u_sign=None,
-        point_output_rows=(6, nq), unsupported_terms=UNSUPPORTED_TERMS)
+        point_output_rows=(6, nq), unsupported_terms=UNSUPPORTED_TERMS,
+        tracked_states=tuple(model.coordinates.index(c) for c in TRACKED_ANGLES),
+        tracked_grf_rows=tuple(range(6)), tracking_reference="gait3d")

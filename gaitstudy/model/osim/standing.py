@@ -46,7 +46,7 @@ import casadi as ca
 import numpy as np
 
 from gaitstudy.model.osim.gait3d import Gait3D
-from gaitstudy.model.osim.pennated_muscle import equilibrium_state
+from gaitstudy.model.osim.gait_guess import muscle_states, on_ground
 
 FIXED_AT_ZERO = ("pelvis_tx", "pelvis_tz", "pelvis_rotation")
 
@@ -84,19 +84,9 @@ class StandingResult:
 def initial_guess(model: Gait3D, p) -> tuple[np.ndarray, np.ndarray]:
     """x0, u0: default posture with the soles 0.5 mm in the ground, a = u = 0.02, fibres in
     isometric equilibrium (eq 4.6) where the muscle-tendon length exceeds the tendon slack length."""
-    P = model.param_layout.unpack(np.asarray(p, dtype=float))
-    x = np.zeros(model.nx)
-    pos = model.evaluate(x, np.zeros(model.nx), np.zeros(model.nu), p)["contact_positions"].reshape(3, -1, order="F")
-    x[model.coordinates.index("pelvis_ty")] = -np.min(pos[1]) - 5e-4
-    lm = model.muscle_lengths(x[model.Q], p)
-    slack, lceopt = P["see_slack_m"], P["lceopt_m"]
+    x = on_ground(model, np.zeros(model.nx), p)
     x[model.A] = 0.02
-    s = np.clip(lm - slack, 0.3 * lceopt, 1.5 * lceopt)
-    ok = np.flatnonzero(lm > 1.001 * slack)
-    mp = model.muscle_file.replace(lceopt_m=lceopt, lslack_see_m=slack, fiso_n=P["fiso_n"],
-                                   width=np.sqrt(P["width_sq"]), vmax_lceopt_per_s=P["vmax_lceopt_per_s"])
-    s[ok] = equilibrium_state(0.02, lm[ok], mp.subset(ok))
-    x[model.S] = s
+    x[model.S] = muscle_states(model, x[model.Q], p, 0.02)
     u = np.zeros(model.nu)
     u[:model.nm] = 0.02
     lo, hi = model.control_bounds()
