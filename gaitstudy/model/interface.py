@@ -21,6 +21,10 @@ a built NLP, which holds no model, still knows it):
   tracked_states, tracked_grf_rows   the states (joint angles) and GRF rows the tracking term
                       compares with its reference, in the reference's signal order
   tracking_reference  which reference (``ocp.tracking.reference_data``): winter, gait3d
+  effort_weights      weight per control of the effort term, sum_j w_j mean_i u_ji^2 (empty: 1 / n_u
+                      each, eq 3.2); the 3D model's eq 4.14c
+  trunk_velocity_pairs  pairs of state indices whose sums are squared by the trunk term (eq 4.14d)
+  shoulder_states     states squared by the shoulder term (eq 4.14e)
   unsupported_terms   objective terms the model cannot provide (the structure refuses them)
 
 ``structure_key()`` returns (actuation, prosthesis side, *constants compiled into the Functions).
@@ -54,6 +58,9 @@ class CollocationSpec:
     tracked_states: tuple = ()
     tracked_grf_rows: tuple = ()
     tracking_reference: str = ""
+    effort_weights: tuple = ()
+    trunk_velocity_pairs: tuple = ()
+    shoulder_states: tuple = ()
 
     @property
     def n_tracked(self) -> int:

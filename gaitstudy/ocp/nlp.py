@@ -232,8 +232,14 @@ def _terms(s: NLPStructure, periodicity, X, U, Uc, Xc, grf, moments, edot, T, pa
             if s.effort_of == "activations":
                 a0, a1 = s.collocation.activations
                 out[term] = objectives.effort(Xc[a0:a1, :])
+            elif s.collocation.effort_weights:
+                out[term] = objectives.weighted_effort(Uc, s.collocation.effort_weights)
             else:
                 out[term] = objectives.effort(Uc)
+        elif term == "trunk":
+            out[term] = objectives.squared_sums(Xc, s.collocation.trunk_velocity_pairs, interval / n)
+        elif term == "shoulder":
+            out[term] = objectives.squared_states(Xc, s.collocation.shoulder_states, interval / n)
         elif term == "asymmetry":
             out[term] = objectives.asymmetry(moments, interval / n)
         elif term == "regularisation":

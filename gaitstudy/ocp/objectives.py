@@ -7,6 +7,9 @@ collocation point (CasADi MX, SX or DM).
   asymmetry       (eq 3.3)  J = 1/2 sum_{hip, knee} h sum_i (M_r,i - M_l,i+N/2)^2       (N^2 m^2 s)
   regularisation  (eq 2.17) J = N / (n_x + n_u) sum_i (|x_i+1 - x_i|^2 + |u_i+1 - u_i|^2)
   metabolic       (eq 5.1)  J = mean_i Edot_i / (m v)  (J/kg/m; v = 1 for the rate in W/kg)
+  weighted effort (eq 4.14c) J = sum_j w_j mean_i u_ji^2   (the 3D model's weights per control)
+  trunk           (eq 4.14d) J = h sum_i sum_(a, b) (x_a,i + x_b,i)^2   (rad^2/s: integral over the cycle)
+  shoulder        (eq 4.14e) J = h sum_i sum_k x_k,i^2                  (rad^2 s)
 The mean over collocation points stands for (1/T) integral dt.  Regularisation leaves out the
 horizontal hip position, whose difference is the walking speed times h and not a roughness.
 """
@@ -32,6 +35,27 @@ def tracking(signals, mean, sd, duration, duration_mean, duration_sd):
 def effort(controls, scale=1.0):
     """Mean squared control over time, averaged over controls: sum_j mean_i (u_ji / scale)^2 / n_u."""
     return _mean_sq(controls / scale) / controls.shape[0]
+
+
+def weighted_effort(controls, weights):
+    """sum_j w_j mean_i u_ji^2 (eq 4.14c with the weights of the model)."""
+    return ca.dot(ca.DM(weights), ca.sum2(controls * controls)) / controls.shape[1]
+
+
+def squared_sums(states, pairs, step):
+    """h sum_i sum_(a, b) (x_a,i + x_b,i)^2: the integral over the interval of the squared sums of
+    the state pairs (eq 4.14d; a pair (k, k) is not meant, use :func:`squared_states`)."""
+    total = 0
+    for a, b in pairs:
+        s = states[a, :] + states[b, :]
+        total = total + ca.sum2(s * s)
+    return step * total
+
+
+def squared_states(states, rows, step):
+    """h sum_i sum_k x_k,i^2 (eq 4.14e)."""
+    picked = states[list(rows), :]
+    return step * ca.sum1(ca.sum2(picked * picked))
 
 
 def asymmetry(joint_moments, step):

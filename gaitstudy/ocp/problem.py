@@ -12,7 +12,9 @@ from typing import Optional
 
 SCHEMES = ("backward_euler", "midpoint", "trapezoid")
 CYCLES = ("full", "half")
-TERMS = ("tracking", "effort", "asymmetry", "regularisation", "metabolic")
+TERMS = ("tracking", "effort", "asymmetry", "regularisation", "metabolic", "trunk", "shoulder")
+#: terms of the 3D model only (eq 4.14d-e: they read coordinates the planar model does not have)
+TERMS_3D = ("trunk", "shoulder")
 METABOLIC_MODELS = ("umberger", "bhargava", "houdijk", "lichtwark", "minetti", "margaria")
 METABOLIC_PER = ("distance", "time")
 EFFORT_OF = ("excitations", "activations")  # effort of eq 3.2 (controls u) or eq 5.26 (activations a)

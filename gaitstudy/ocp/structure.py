@@ -134,7 +134,8 @@ def structure_of(model: GaitModel, problem: GaitProblem) -> NLPStructure:
     spec = model.collocation_spec()
     if effort and problem.effort_of == "activations" and spec.activations is None:
         raise ProblemError("problem field 'effort_of: activations' needs the muscle-driven model")
-    unsupported = [t for t in problem.terms if t in spec.unsupported_terms]
+    lacking = {"trunk": not spec.trunk_velocity_pairs, "shoulder": not spec.shoulder_states}
+    unsupported = [t for t in problem.terms if t in spec.unsupported_terms or lacking.get(t, False)]
     if unsupported:
         raise ProblemError(f"objective terms {unsupported} are not available for this model")
     if problem.cycle == "half" and spec.mirror_x is None:

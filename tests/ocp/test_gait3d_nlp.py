@@ -79,7 +79,9 @@ def test_residual_rows_are_the_models_residual(model, problem, built):
         f = model.residual(X[:, i], (X[:, i] - X_prev[:, i]) / h, U[:, i])
         np.testing.assert_allclose(g[i * model.nx:(i + 1) * model.nx], f * scale, rtol=1e-9, atol=1e-9)
     f_val = float(built.solver.get_function("nlp_f")(x, P))
-    assert f_val == pytest.approx(np.mean(U ** 2) , rel=1e-12)
+    volume = model.muscle_file.fiso_n * model.muscle_file.lceopt_m
+    weights = np.concatenate([volume / volume.sum() / model.nm, np.full(10, 1.5)])  # eq 4.14c
+    assert f_val == pytest.approx(np.sum(weights * np.mean(U ** 2, axis=1)), rel=1e-12)
     g_jac, jac = built.solver.get_function("nlp_jac_g")(x, P)
     assert jac.shape == (g.size, x.size) and np.allclose(np.asarray(g_jac).ravel(), g)
     assert np.all(np.isfinite(jac.nonzeros()))
@@ -173,3 +175,43 @@ def test_the_residual_of_a_mirrored_state_is_the_mirrored_residual(model):
     for block in (model.Q, model.V, model.A, model.S):
         scale = np.abs(f[block]).max()
         assert np.abs(f_mirrored[block] - mx(f)[block]).max() <= 0.01 * scale
+
+
+def test_trunk_shoulder_and_weighted_effort_are_eq_4_14c_to_e(model):
+    """The 3D terms at the guess against eq 4.14c-e computed here: effort sum_j w_j mean u_j^2 with
+    w = (V_j / sum V) / 92 for the stimulations (V = F_iso l_CE,opt) and 150 / 100 for the arm
+    torques; trunk h sum ((v_tilt + v_lumbar_ext)^2 + (v_list + v_lumbar_bend)^2); shoulder h sum
+    (q_arm_add_r^2 + q_arm_add_l^2)."""
+    solver = dataclasses.replace(SolverSettings(), compile=False)
+    problem = GaitProblem(nodes=NODES, weights={"effort": 1.0, "trunk": 1.0, "shoulder": 1.0},
+                          speed_m_per_s=SPEED, solver=solver)
+    built = build(structure_of(model, problem), model)
+    X, U = _guess(model)
+    rng = np.random.default_rng(5)
+    U = U + rng.uniform(0, 0.3, U.shape)
+    nq = model.nq
+    for name in ("pelvis_tilt", "pelvis_list", "lumbar_extension", "lumbar_bending"):
+        X[nq + model.coordinates.index(name)] = rng.uniform(-1, 1, NODES)
+    for name in ("arm_add_r", "arm_add_l"):
+        X[model.coordinates.index(name)] = rng.uniform(-0.3, 0.3, NODES)
+    z = built.decision.pack(X, U, None, DURATION)
+    terms = built.term_function(z=z, P=parameter_vector(built, model, problem))
+    volume = model.muscle_file.fiso_n * model.muscle_file.lceopt_m
+    w = np.concatenate([volume / volume.sum() / 92, np.full(10, 1.5)])
+    assert float(terms["effort"]) == pytest.approx(np.sum(w * np.mean(U ** 2, axis=1)), rel=1e-12)
+    h = DURATION / NODES
+
+    def v(c):
+        return X[nq + model.coordinates.index(c)]
+
+    trunk = h * np.sum((v("pelvis_tilt") + v("lumbar_extension")) ** 2 + (v("pelvis_list") + v("lumbar_bending")) ** 2)
+    assert float(terms["trunk"]) == pytest.approx(trunk, rel=1e-12)
+    shoulder = h * np.sum(X[model.coordinates.index("arm_add_r")] ** 2 + X[model.coordinates.index("arm_add_l")] ** 2)
+    assert float(terms["shoulder"]) == pytest.approx(shoulder, rel=1e-12)
+
+
+@pytest.mark.parametrize("term", ["trunk", "shoulder"])
+def test_the_planar_model_refuses_the_3d_terms(term):
+    from gaitstudy.model import Gait2D, default_parameters
+    with pytest.raises(ProblemError, match="not available"):
+        structure_of(Gait2D(default_parameters()), GaitProblem(nodes=NODES, weights={term: 1.0}))

@@ -19,6 +19,12 @@
   point outputs        grf_bw (6: R Fx Fy Fz, L Fx Fy Fz), joint_moments (33)
   tracking             the 17 angles of `reference_gait3d.TRACKED_ANGLES` and the 6 GRF rows
                        against the 3D reference (``ocp.tracking.gait3d_data``, eq 4.14b)
+  effort weights       eq 4.14c: stimulation j weighted (V_j / sum V) / 92, V_j = F_iso,j l_CE,opt,j (the
+                       volume over a common specific tension; the file's values, so ABLE and TTA share
+                       them); arm torque n (N m, as the control is) weighted W_tor / 100 = 1.5
+  trunk, shoulder      eq 4.14d: (v_pelvis_tilt + v_lumbar_extension)^2 + (v_pelvis_list +
+                       v_lumbar_bending)^2 (the text's x_34 + x_54, x_35 + x_55); eq 4.14e:
+                       q_arm_add_r^2 + q_arm_add_l^2 (x_25, x_30)
   not available        asymmetry (planar joint order), metabolic (planar parameter layout and Table I)
 """
 from __future__ import annotations
@@ -32,6 +38,9 @@ VELOCITY_SCALE = 3.0
 MIN_INERTIA = 0.05  # kg m^2 (or kg): the smallest divisor of an eq 4.1 row (module docstring)
 MIRROR_SIGN_FLIPS = ("pelvis_list", "pelvis_rotation", "pelvis_tz", "lumbar_bending", "lumbar_rotation")
 UNSUPPORTED_TERMS = ("asymmetry", "metabolic")
+ARM_TORQUE_EFFORT_WEIGHT = 150.0 / 100.0  # eq 4.14c: W_tor / 100, W_tor = 150 (section 4.2.2)
+TRUNK_VELOCITY_PAIRS = (("pelvis_tilt", "lumbar_extension"), ("pelvis_list", "lumbar_bending"))
+SHOULDER_COORDINATES = ("arm_add_r", "arm_add_l")
 N_PELVIS = 6
 
 
@@ -62,6 +71,14 @@ def mirror_maps(model) -> dict[str, np.ndarray]:
     return {"x": x, "x_sign": x_sign, "u": u, "u_sign": np.ones(model.nu)}
 
 
+def effort_weights(model) -> tuple:
+    """Eq 4.14c's weight per control (module docstring)."""
+    volume = model.muscle_file.fiso_n * model.muscle_file.lceopt_m
+    muscles = volume / volume.sum() / model.nm
+    arms = np.full(len(model.arm_coordinates), ARM_TORQUE_EFFORT_WEIGHT)
+    return tuple(float(w) for w in np.concatenate([muscles, arms]))
+
+
 def collocation_spec(model) -> CollocationSpec:
     """The `CollocationSpec` of a `Gait3D` (module docstring)."""
     nq, nx = model.nq, model.nx
@@ -89,4 +106,8 @@ def collocation_spec(model) -> CollocationSpec:
         mirror_x_sign=tuple(float(v) for v in mirror["x_sign"]), mirror_u_sign=None,
         point_output_rows=(6, nq), unsupported_terms=UNSUPPORTED_TERMS,
         tracked_states=tuple(model.coordinates.index(c) for c in TRACKED_ANGLES),
-        tracked_grf_rows=tuple(range(6)), tracking_reference="gait3d")
+        tracked_grf_rows=tuple(range(6)), tracking_reference="gait3d",
+        effort_weights=effort_weights(model),
+        trunk_velocity_pairs=tuple((nq + model.coordinates.index(a), nq + model.coordinates.index(b))
+                                   for a, b in TRUNK_VELOCITY_PAIRS),
+        shoulder_states=tuple(model.coordinates.index(c) for c in SHOULDER_COORDINATES))

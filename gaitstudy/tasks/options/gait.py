@@ -18,7 +18,7 @@ from ...model.parameters import (ACTUATIONS, ContactParameters, ModelParameters,
                                  MuscleFactors, PassiveJointParameters, ProsthesisParameters)
 from ...model.scaling import scale_body
 from ...ocp.problem import (CYCLES, DEFAULT_SPEEDS, EFFORT_OF, HESSIANS, METABOLIC_MODELS, METABOLIC_PER,
-                            MUMPS_SCALINGS, SCHEMES, TERMS, GaitProblem, SolverSettings)
+                            MUMPS_SCALINGS, SCHEMES, TERMS, TERMS_3D, GaitProblem, SolverSettings)
 from . import (Flag, Integer, Iterations, MuInit, NonNegative, Number, RuleError, Section, Tolerance, none_is_empty,
                register)
 
@@ -47,7 +47,8 @@ Speed = Annotated[NonNegative, Field(le=MAX_SPEED_M_PER_S)]
 Duration = Annotated[Number, Field(ge=DURATION_S[0], le=DURATION_S[1])]
 Weight = Annotated[NonNegative, Field(le=MAX_WEIGHT)]
 _SCALINGS = ", ".join(map(str, MUMPS_SCALINGS))  # solver.mumps_scaling's values, as text
-Term = Literal[TERMS]
+PLANAR_TERMS = tuple(t for t in TERMS if t not in TERMS_3D)  # the planar model's objective terms
+Term = Literal[PLANAR_TERMS]
 
 
 def _increasing(value: tuple, what: str) -> tuple:
@@ -174,7 +175,7 @@ class ProblemOptions(Section):
                                                 f"<= {DURATION_S[1]:g}")
     weights: dict[Term, Weight] = Field(
         default_factory=lambda: dict(_PROBLEM.weights),
-        description=f"term -> weight 0..{MAX_WEIGHT:g} (replaces the default as a whole); terms {', '.join(TERMS)}")
+        description=f"term -> weight 0..{MAX_WEIGHT:g} (replaces the default as a whole); terms {', '.join(PLANAR_TERMS)}")
     upper_bounds: dict[Term, Weight] = Field(
         default_factory=dict, description=f"term -> eps, 0..{MAX_WEIGHT:g} (a term is a cost, >= 0): the constraint "
                                           "J_t <= eps instead of a weight")
