@@ -148,23 +148,31 @@ def epsilon_continuation(model: Gait2D, problem: GaitProblem, guess, epsilons=(1
 # tracking + 10 effort + 1e-3 regularisation, 1.13 m/s, from the reference data; CasADi's virtual
 # machine, one job): from the reference straight at 1e-4 or 1e-3, and from an effort-only 0.01 m/s
 # solution to 5e-3 or 1e-3, IPOPT ended in restoration; with these steps every solve succeeded: 239,
-# 85, 108, 152, 87 iterations down to 1e-3 (113, 34, 51, 94, 47 s).
+# 85, 108, 152, 87, 80, 199 iterations down to 1e-4 (113, 34, 51, 94, 47, 41, 88 s).  With eq 4.14's
+# weights (8 points, tol 1e-4) the warm steps with mu_init 1e-6 did not finish a step in 5 min
+# (re-solving 0.1 m/s from its own solution); from mu_init = tol = 1e-4: 0.03 in 31, 0.01 in 72
+# iterations.
 FRICTION_VELOCITIES = (0.1, 0.03, 0.01, 0.003, 0.001, 3e-4)
 
 
 def friction_continuation(model, problem: GaitProblem, guess, p=None,
                           velocities=FRICTION_VELOCITIES) -> list[Solution]:
-    """Solve with eq 4.4-4.5's v0 at each of ``velocities`` (those above p's own), then with ``p``
-    (default model.p0) itself, each solve from the previous one (IPOPT's warm-start settings after
-    the first; the first as :func:`speed_continuation` starts).  For a model whose v0 is in p
-    (`Gait3D.with_friction_velocity`).  The chain stops at the first failed solve."""
+    """Solve with eq 4.4-4.5's v0 at each of ``velocities`` (those above p's own and, from a
+    Solution, below the v0 it was solved with), then with ``p``
+    (default model.p0) itself, each solve from the previous one; a start at a solution with the
+    warm-start settings, the barrier from the problem's tol (the previous step stopped there; as
+    :func:`mesh_stages`' fine stage), a cold guess with the problem's own.  For a model whose v0 is
+    in p (`Gait3D.with_friction_velocity`).  The chain stops at the first failed solve."""
     p = model.p0 if p is None else np.asarray(p, dtype=float)
-    own = float(p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
-    steps = [model.with_friction_velocity(v0, p) for v0 in velocities if v0 > own] + [p]
+    block = model.param_layout.slices()["friction_velocity_m_per_s"]
+    own = float(p[block][0])
+    solved = float(guess.model_p[block][0]) if isinstance(guess, Solution) else np.inf
+    steps = [model.with_friction_velocity(v0, p) for v0 in velocities if own < v0 < solved] + [p]
+    warm = warm_settings(problem, mu_init=max(problem.solver.tol, WARM_START["mu_init"]))
     chain: list[Solution] = []
     for step in steps:
         start = guess if not chain else chain[-1]
-        settings = warm_settings(problem) if starts_at_solution(start) else problem
+        settings = warm if starts_at_solution(start) else problem
         chain.append(solve_gait(model, settings, guess=start, p=step))
         if not chain[-1].success:
             break

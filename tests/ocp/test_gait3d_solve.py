@@ -1,5 +1,6 @@
-"""A 3D gait solved through the collocation core: 8 points, tracking of the 3D reference + effort,
-from the reference data, with the friction smoothed (v0 = 0.1 m/s in p), in CasADi's virtual
+"""A 3D gait solved through the collocation core: 8 points, eq 4.14's objective (tracking of the 3D
+reference, volume-weighted effort, trunk and shoulder terms) and a small regularisation, from the
+reference data, with the friction smoothed (v0 = 0.1 m/s in p), in CasADi's virtual
 machine; then one step of the friction continuation.  About a minute on one core."""
 
 import dataclasses
@@ -25,7 +26,8 @@ def model():
 @pytest.fixture(scope="module")
 def problem():
     solver = dataclasses.replace(SolverSettings(), compile=False, tol=1e-4)
-    return GaitProblem(nodes=NODES, weights={"tracking": 1.0, "effort": 10.0, "regularisation": 1e-3},
+    return GaitProblem(nodes=NODES, weights={"tracking": 1.0, "effort": 150.0, "trunk": 0.5, "shoulder": 10.0,
+                                                "regularisation": 1e-3},
                        speed_m_per_s=SPEED, solver=solver)
 
 
@@ -78,9 +80,8 @@ def test_the_solve_tracks_better_than_its_start(model, problem, solution, smooth
 def test_the_friction_continuation_reaches_the_velocity_of_p(model, problem, solution):
     target = model.with_friction_velocity(0.03)
     chain = friction_continuation(model, problem, solution, p=target, velocities=(0.1, 0.05))
-    assert [s.success for s in chain] == [True, True, True]
+    assert [s.success for s in chain] == [True, True]  # 0.1, the start's own, is not solved again
     v0 = [float(s.model_p[model.param_layout.slices()["friction_velocity_m_per_s"]][0]) for s in chain]
-    assert v0 == [0.1, 0.05, 0.03]
-    # from its own (tol 1e-4, so early-stopped) optimum: no worse (measured 1.3061 against 1.3252)
-    assert chain[0].objective <= solution.objective * (1 + 1e-9)
+    assert v0 == [0.05, 0.03]
+    assert chain[0].problem["solver"]["mu_init"] == problem.solver.tol
     assert np.max(np.abs(_residuals(model, chain[-1], target))) < 1e-4
