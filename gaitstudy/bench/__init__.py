@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import gait, lab, model, runner, stochastic
+from . import gait, gait3d, lab, model, runner, stochastic
 
 BENCHMARKS = {"model": model.run, "gait": gait.run, "runner": runner.run, "stochastic": stochastic.run,
-              "lab": lab.run}
+              "lab": lab.run, "gait3d": gait3d.run}

@@ -3,7 +3,9 @@
 A job is one subject in one combination of factor levels (full factorial, zip groups element-wise,
 ``within`` factors crossed only with the named levels of an earlier factor).  Its spec is plain JSON:
 
-  {task, subject (None or {index, mass_kg, height_m, muscle_factors}), condition, factors,
+  {task, subject (None or {index, mass_kg, height_m, muscle_factors}, and for a task of
+   schema.OWN_MUSCLE_TASKS also the subjects' seed and muscle_sd, from which the task draws its own
+   model's factors: subjects.pair_factors), condition, factors,
    options (base options merged with every level's options), multistart, retry, on_guess_failure,
    guess (id of the warm-start job or None), seed}, and replicate (1..K) when ``replicates`` K > 1
 
@@ -28,7 +30,7 @@ from typing import Any, Optional
 
 from . import presets
 from .merge import merge
-from .schema import Study
+from .schema import OWN_MUSCLE_TASKS, Study
 from .subjects import SubjectError, listed_subject, virtual_subject
 
 
@@ -85,8 +87,8 @@ def subjects_of(study: Study) -> list[Optional[dict]]:
         return [None]
     try:
         if spec.explicit is not None:
-            drawn = [listed_subject(i, spec.seed, s.height_m, s.mass_kg, spec.muscle_sd or 0.0)
-                     for i, s in enumerate(spec.explicit)]
+            sd = spec.muscle_sd or 0.0
+            drawn = [listed_subject(i, spec.seed, s.height_m, s.mass_kg, sd) for i, s in enumerate(spec.explicit)]
         else:
             sd = 0.05 if spec.muscle_sd is None else spec.muscle_sd
             drawn = [virtual_subject(i, spec.seed, (spec.mass_kg.mean, spec.mass_kg.sd),
@@ -94,8 +96,9 @@ def subjects_of(study: Study) -> list[Optional[dict]]:
                      for i in range(spec.count)]
     except SubjectError as exc:
         raise study.error(("subjects", exc.field), str(exc)) from None
+    stream = {"seed": spec.seed, "muscle_sd": sd} if study.task in OWN_MUSCLE_TASKS else {}
     subjects = [{"index": s.index, "mass_kg": s.mass_kg, "height_m": s.height_m,
-                 "muscle_factors": {k: list(v) for k, v in s.muscle_factors.items()}} for s in drawn]
+                 "muscle_factors": {k: list(v) for k, v in s.muscle_factors.items()}, **stream} for s in drawn]
     study._cache["subjects"] = subjects
     return subjects
 

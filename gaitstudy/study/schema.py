@@ -3,11 +3,12 @@
   name: able_bodied                 # folder name of the results: letters, digits, '_' and '-'
   description: ...
   output_folder: able/run1          # results folder under --out (default: the name); cannot escape it
-  task: gait                        # gait | reaching | pendulum_swingup | muscle_pendulum
+  task: gait                        # one of TASKS (gait, gait3d, standing3d, reaching, ...)
   options: {...}                    # the task's options shared by all jobs (gait: model, problem,
                                     # solver, start, accept); checked by the task before anything runs
   subjects: {count: 10, seed: 1, mass_kg: {mean: 75, sd: 10}, bmi_kg_per_m2: {mean: 23, sd: 2.7},
              muscle_sd: 0.05}       # or  subjects: {explicit: [{height_m: 1.8, mass_kg: 75}]}
+                                    # (tasks gait, required, and gait3d, optional: SUBJECT_TASKS)
   factors:                          # multiplied in order (full factorial) unless zipped
     - name: model
       levels:
@@ -93,7 +94,14 @@ from .subjects import HEIGHT_M, MASS_KG
 
 #: The task names of gaitstudy.tasks.TASKS, spelt here so the schema (and the report) import no task
 #: code; tests/study/test_schema.py checks that they agree.
-TASKS = ("gait", "noisy_gait", "reaching", "pendulum_swingup", "muscle_pendulum", "standing3d", "lab_trial")
+TASKS = ("gait", "noisy_gait", "reaching", "pendulum_swingup", "muscle_pendulum", "standing3d", "lab_trial",
+         "gait3d")
+#: The tasks whose studies may have ``subjects`` (gait must: its body is the subject; gait3d may, and
+#: without them its options' subject is the body).
+SUBJECT_TASKS = ("gait", "gait3d")
+#: Subject tasks whose model has other muscles than the planar subjects' 16: their subjects also carry
+#: the subjects' seed and muscle_sd, from which the task draws its own factors (expand.subjects_of).
+OWN_MUSCLE_TASKS = ("gait3d",)
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 MAX_VALUES = 10_000
 MAX_JOBS = 100_000
@@ -437,7 +445,7 @@ class Study(Strict):
                                                     f"({first.name}: {len(first._levels)}, {name}: {len(factor._levels)})")
         if self.task == "gait" and self.subjects is None:
             raise self.error(("task",), "a gait study needs 'subjects'")
-        if self.task != "gait" and self.subjects is not None:
+        if self.task not in SUBJECT_TASKS and self.subjects is not None:
             raise self.error(("subjects",), f"task {self.task!r} has no subjects; remove 'subjects'")
 
     def groups(self) -> list[list[Factor]]:

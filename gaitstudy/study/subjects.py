@@ -7,6 +7,9 @@ factors with a 5 % standard deviation.
 Subject i is drawn from its own stream seeded by (seed, i): the same seed always gives the same
 subjects, and adding subjects to a study leaves the earlier ones unchanged.  A drawn mass outside
 10-300 kg, height outside 0.5-3 m or a non-positive muscle factor is refused (SubjectError).
+A model with other muscles (the 3D model of task gait3d) draws its factors with :func:`pair_factors`
+from a second stream of the subject, (seed, i, MODEL_MUSCLE_STREAM): one factor per muscle pair (a
+muscle's left and right share it, as the planar legs do), independent of the planar draws.
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ MASS_KG = (10.0, 300.0)   # plausible bodies; wider than listed subjects allow (
 HEIGHT_M = (0.5, 3.0)
 FACTOR_NAMES = ("fmax", "lceopt", "vmax", "t_act", "t_deact", "width_sq")
 MUSCLES_PER_LEG = 8
+#: The third entropy word of a subject's second stream (:func:`pair_factors`).
+MODEL_MUSCLE_STREAM = 3
 
 
 class SubjectError(ValueError):
@@ -72,14 +77,27 @@ def listed_subject(index: int, seed: int, height_m: float, mass_kg: float,
                           muscle_factors=_muscle_factors(rng, muscle_sd, index))
 
 
-def _muscle_factors(rng, muscle_sd: float, index: int) -> dict:
+def pair_factors(seed: int, index: int, pairs: int, muscle_sd: float) -> dict:
+    """Factors ~ N(1, muscle_sd) of ``pairs`` muscle pairs for each of FACTOR_NAMES (name -> tuple of
+    ``pairs`` values) from the stream (seed, index, MODEL_MUSCLE_STREAM) of subject ``index``."""
+    rng = np.random.default_rng([seed, index, MODEL_MUSCLE_STREAM])
+    return {name: tuple(leg.tolist()) for name, leg in _draws(rng, muscle_sd, index, pairs).items()}
+
+
+def _draws(rng, muscle_sd: float, index: int, count: int) -> dict:
+    """name -> ``count`` factors ~ N(1, muscle_sd) (all 1 for muscle_sd 0), per FACTOR_NAMES in turn."""
     factors = {}
     for name in FACTOR_NAMES:
-        leg = rng.normal(1.0, muscle_sd, MUSCLES_PER_LEG) if muscle_sd > 0 else np.ones(MUSCLES_PER_LEG)
+        leg = rng.normal(1.0, muscle_sd, count) if muscle_sd > 0 else np.ones(count)
         if np.any(leg <= 0):
             raise SubjectError("muscle_sd", f"subject {index}: drew a non-positive {name} factor; muscle_sd too large")
-        factors[name] = tuple(np.concatenate([leg, leg]).tolist())
+        factors[name] = leg
     return factors
+
+
+def _muscle_factors(rng, muscle_sd: float, index: int) -> dict:
+    return {name: tuple(np.concatenate([leg, leg]).tolist())
+            for name, leg in _draws(rng, muscle_sd, index, MUSCLES_PER_LEG).items()}
 
 
 def virtual_subjects(count: int, seed: int, **distributions) -> list[VirtualSubject]:

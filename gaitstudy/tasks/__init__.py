@@ -13,6 +13,7 @@ from pydantic import BaseModel
 from .base import JobResult, TaskError
 from .options import parse
 from .options.gait import GaitOptions
+from .options.gait3d import Gait3DOptions
 from .options.lab_trial import LabTrialOptions
 from .options.noisy_gait import NoisyGaitOptions
 from .options.pendulum import MuscleOptions, SwingupOptions
@@ -60,6 +61,7 @@ TASKS = {task.name: task for task in (
     Task("muscle_pendulum", MuscleOptions, "pendulum", "solve_muscle_pendulum"),
     Task("standing3d", Standing3DOptions, "standing3d", "solve"),
     Task("lab_trial", LabTrialOptions, "lab_trial", "solve"),
+    Task("gait3d", Gait3DOptions, "gait3d", "solve", subjects=True, unused_with_guess=("start",)),
 )}
 
 

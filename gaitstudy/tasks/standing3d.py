@@ -76,15 +76,19 @@ def _scales(model, p) -> tuple[float, float]:
     return float(P["mass_scale"][0]), float(P["length_scale"][0])
 
 
-def rescale(model, x, u, p_from, p_to) -> tuple[np.ndarray, np.ndarray]:
-    """A posture (x, u) of the body p_from carried to the body p_to: pelvis translations and fibre
-    lengths by the length ratio, arm torques by mass x length."""
+def rescale(model, x, u, p_from, p_to, translations=TRANSLATIONS) -> tuple[np.ndarray, np.ndarray]:
+    """A posture (x, u), or a trajectory (their columns), of the body p_from carried to the body p_to:
+    the ``translations`` (pelvis coordinates) and their velocities by the length ratio, fibre lengths by
+    the ratio of l_CE,opt (per muscle: the length ratio times that of any muscle factors), arm torques
+    by mass x length."""
     mu0, lam0 = _scales(model, p_from)
     mu1, lam1 = _scales(model, p_to)
+    lceopt = [model.param_layout.unpack(np.asarray(p, dtype=float))["lceopt_m"] for p in (p_from, p_to)]
     x, u = np.array(x, dtype=float), np.array(u, dtype=float)
-    for name in TRANSLATIONS:
-        x[model.coordinates.index(name)] *= lam1 / lam0
-    x[model.S] *= lam1 / lam0
+    for name in translations:
+        i = model.coordinates.index(name)
+        x[[i, model.nq + i]] *= lam1 / lam0
+    x[model.S] *= (lceopt[1] / lceopt[0]).reshape((-1,) + (1,) * (x.ndim - 1))
     u[model.nm:] *= (mu1 * lam1) / (mu0 * lam0)
     return x, u
 

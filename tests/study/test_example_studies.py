@@ -10,7 +10,8 @@ from gaitstudy.runner.plan import load_plan
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = sorted((ROOT / "studies").glob("*.yaml")) + [ROOT / "gaitstudy" / "data" / "reference_gait.yaml"]
 EXPECTED_JOBS = {"able_bodied": 1, "smoke": 4, "reaching": 7, "pareto_tta": 7, "pendulum_swingup": 21,
-                 "muscle_pendulum": 15, "alignment": 200, "alignment_starts": 200}
+                 "muscle_pendulum": 15, "alignment": 200, "alignment_starts": 200, "alignment_3d": 360,
+                 "alignment_3d_pilot": 36}
 
 
 def test_the_example_studies_are_there():

@@ -19,6 +19,7 @@ from gaitstudy.tasks import TASKS, TaskError, task_module
 from gaitstudy.tasks.options import OptionsError, Section, parse
 from gaitstudy.tasks.options.gait import (ContactOptions, GaitOptions, MuscleConstantOptions,
                                           PassiveOptions, ProblemOptions, ProsthesisOptions, SolverOptions)
+from gaitstudy.tasks.options.gait3d import Gait3DOptions
 from gaitstudy.tasks.options.noisy_gait import NoisyGaitOptions
 from gaitstudy.tasks.options.pendulum import MuscleOptions, SwingupOptions
 from gaitstudy.tasks.options.reaching import ReachingOptions
@@ -28,7 +29,7 @@ from gaitstudy.tasks.options.lab_trial import LabTrialOptions
 STUDIES = sorted(Path(__file__).resolve().parents[2].joinpath("studies").glob("*.yaml"))
 MODELS = {"gait": GaitOptions, "noisy_gait": NoisyGaitOptions, "reaching": ReachingOptions,
           "pendulum_swingup": SwingupOptions, "muscle_pendulum": MuscleOptions, "standing3d": Standing3DOptions,
-          "lab_trial": LabTrialOptions}
+          "lab_trial": LabTrialOptions, "gait3d": Gait3DOptions}
 
 
 def issue_paths(model, options) -> list[str]:
@@ -93,6 +94,9 @@ def test_example_options_are_accepted_and_build_what_the_task_solves(study, tmp_
             assert initial_guess(opts, 0).size == 8 * opts.nodes
         elif plan.study.task == "lab_trial":  # its files resolve against the study file's folder
             assert Path(opts.data_folder).is_absolute() and opts.path(opts.trial.markers).is_file()
+        elif plan.study.task == "gait3d":  # the NLP caches are keyed by its problem's structure
+            assert opts.gait_problem().nodes == opts.problem.nodes
+            assert job.spec["subject"] is None or {"seed", "muscle_sd"} <= set(job.spec["subject"])
         else:
             hash(opts)  # the NLP caches are keyed by the parsed options
 
@@ -235,6 +239,7 @@ def test_messages_say_what_was_expected_and_what_was_given():
     ("reaching", {"nodes": 21}, "options.nodes"),
     ("pendulum_swingup", {"episodes": True}, "options.episodes"),
     ("muscle_pendulum", {"nodes": 100000}, "options.nodes"),
+    ("gait3d", {"model": {"alignment": {"flexion_deg": 5}}}, "options.model.alignment.flexion_deg"),
 ])
 def test_solve_refuses_what_validate_refuses_naming_the_field(task, options, field):
     with pytest.raises(TaskError, match=field):
