@@ -11,12 +11,14 @@ Objective (eq 4.14a) J = J_tra + W_eff J_eff + W_tru J_tru + W_sho J_sho, plus W
 regularisation: ``problem.weights`` names the terms (:data:`GAIT3D_TERMS`, the collocation core's
 terms the 3D model provides; eq 4.14c's volume weighting of the effort is the 3D collocation spec's).
 Defaults (:data:`EQ_4_14_WEIGHTS`): tracking 1, effort 150, trunk 0.5, shoulder 10 (section 4.2.2)
-and regularisation 1e-3 instead of the text's W_reg = 1: our eq 2.17 acts on unscaled states and
-controls (arm torques in N m), where it is about 9 at an 8-point TTA gait whose other weighted terms
-add up to 0.46 (tracking 0.37, 150 x effort 0.067, 0.5 x trunk 0.013, 10 x shoulder 0.007), so
-W_reg = 1 would make it the objective; 1e-3 adds about 2 % (measured 2026-12-23, v0 0.1 m/s).  The
-metabolic and asymmetry terms are not available for the 3D model (its collocation spec refuses them:
-planar parameter layout and joint order).
+and regularisation 1e-3 instead of the text's W_reg = 1.  Our eq 2.17 acts on the unscaled states and
+controls, where the joint velocities (rad/s) dominate it and their jumps at foot contact make it grow
+with the number of points: measured 9 at 8 points (other weighted terms 0.46 in all), 45-60 at 20
+points (ABLE and TTA/REF of a virtual subject at v0 1e-3 m/s: 83 % from the velocities; other terms
+0.32-0.44), so W_reg = 1 would be the objective; 1e-3, the weight the 3D core's tests converge with,
+adds 2 % at 8 points and 12 % at 20 (measured 2026-12-23).  The metabolic and asymmetry terms are
+not available for the 3D model (its collocation spec refuses them: planar parameter layout and joint
+order).
 """
 
 from __future__ import annotations
