@@ -20,9 +20,15 @@
 # (+-5/10 deg) and lateral/medial translation LTR1/LTR2, MTR1/MTR2 (+-5/20 mm).  Signs: the field
 # descriptions of gaitstudy.tasks.options.standing3d.AlignmentOptions (+ = flexion, abduction (valgus),
 # internal rotation, anterior, lateral).  Starts (section 4.2.3): ABLE cold from the 3D reference data
-# through the friction continuation (v0 0.1 -> 0.03 -> 0.01 -> 0.003 -> 0.001 -> 3e-4 -> 1e-4 m/s; the
-# text starts from standing, which the 3D collocation core does not offer), TTA/REF warm from the
-# subject's ABLE, every misalignment warm from the subject's TTA/REF, all at the model's v0 = 1e-4 m/s.
+# through the friction continuation (v0 0.1 -> 0.03 -> 0.01 -> 0.003 -> 1e-3 -> 5e-4 -> 3e-4 -> 2e-4 ->
+# 1.5e-4 -> 1e-4 m/s; the text starts from standing, which the 3D collocation core does not offer),
+# TTA/REF warm from the subject's ABLE, every misalignment warm from the subject's TTA/REF, all at the
+# model's v0 = 1e-4 m/s.
+# The friction steps are finer below 1e-3 than the core's default (ocp.continuation.FRICTION_VELOCITIES):
+# at 20 points (studies/alignment_3d_pilot.yaml, subject 0) the default's 3e-4 -> 1e-4 step ended in a
+# restoration failure, while 5e-4, 3e-4, 2e-4, 1.5e-4, 1e-4 from the 1e-3 solution all solved (704, 800,
+# 1956, 1756 and 2876 iterations, 52 min).  A failed job is solved again at IPOPT tol 1e-6 (the pilot's
+# TTA/ADD2: restoration failure at 1e-4, solved at 1e-6).
 # 20 subjects x 18 conditions = 360 jobs.
 #
 # Analysis (section 4.2.3, Table IV): repeated-measures ANOVA per outcome over the 18 conditions, post-hoc
@@ -35,13 +41,16 @@
 # tenth, the metabolic cost (hypothesis 4), is not available for the 3D model.  Bonferroni over nine at
 # alpha 0.05 tests each at p < 0.0056 (the text: p = 0.005 for ten).
 #
-# Cost: see studies/alignment_3d_pilot.yaml for measured job times; at 60 points an IPOPT iteration takes
-# about three times as long as at 20.  Not run whole yet.
+# Cost (not run whole): at 20 points an IPOPT iteration takes about 0.35 s in CasADi's virtual machine and
+# the pilot's jobs 1000-2200 iterations (5-13 min; ABLE down to 1e-4 about an hour); at 60 points an
+# iteration should cost about three times as much (it grows with the points: 0.19 s at 8), so expect
+# 0.5-1.5 h per job and a few hundred CPU hours for the 360 jobs (a cluster: `gaitstudy run --scheduler`).
 name: alignment_3d
 description: chapter IV prosthesis alignment (Table III) in 3D predictive gait, 20 virtual subjects x 18 conditions
 task: gait3d
 options:
   problem: {nodes: 60, scheme: backward_euler, speed_m_per_s: 1.0}
+  start: {friction_velocities_m_per_s: [0.1, 0.03, 0.01, 0.003, 0.001, 5.0e-4, 3.0e-4, 2.0e-4, 1.5e-4]}
 subjects:
   count: 20
   seed: 4
@@ -76,6 +85,8 @@ factors:
       - {name: MTR1, options: {model: {alignment: {lateral_mm: -5}}}, guess: REF}
       - {name: MTR2, options: {model: {alignment: {lateral_mm: -20}}}, guess: REF}
 reference: TTA/REF
+retry:
+  - {solver: {tol: 1.0e-6}}
 analysis:
   outcomes: [peak_hip_flexion_r_deg, peak_hip_extension_r_deg, peak_hip_adduction_r_deg, peak_hip_abduction_r_deg,
              peak_hip_internal_rotation_r_deg, peak_hip_external_rotation_r_deg, peak_hip_force_l_n_per_kg,

@@ -6,12 +6,18 @@ Options: :class:`gaitstudy.tasks.options.gait3d.Gait3DOptions` (model, subject, 
 solver; their field descriptions are the reference).  The body: the job's study subject if it has one
 (mass, height; BMI = mass / height^2, and the 3D muscle factors of :func:`muscle_factors`), else
 options.subject.  Starts: a job with a guess job solves once from that job's solution (carried to
-this body by `standing3d.rescale` when the bodies differ) at the model's friction velocity v0, with
+this body by `standing3d.rescale`; a no-op within one subject) at the model's friction velocity v0, with
 IPOPT's warm-start settings; a job without one starts from the 3D reference data and goes down the
 friction continuation (`ocp.continuation.friction_continuation`, start.friction_velocities_m_per_s,
 then the model's v0).  ``seed`` and ``random_start`` are unused (the starts are deterministic).  A
 failed solve (or a chain that stops at a failed step) is a JobResult with success False, never an
 exception; bad options, a subject or a guess solution the task cannot use raise TaskError.
+
+IPOPT's tol defaults to 1e-4 here (the planar gait's 1e-8 is out of reach in time): measured at 20
+points (about 0.35 s an iteration; studies/alignment_3d_pilot.yaml has the figures), the warm jobs
+took 1000-2200 iterations at 1e-4; at 1e-6 one job solved that ended in a restoration failure at 1e-4
+(TTA/ADD2: 973 iterations) and one that solved at 1e-4 ran into 3000 iterations (TTA/FLE2), so the
+tighter tol is a study's retry, not the default.
 
 Outcomes (units in the names; s is r or l; angles are the model's coordinates, OpenSim signs: hip
 flexion, adduction and internal rotation positive; taken at the collocation points over the cycle):
@@ -54,7 +60,7 @@ from ..ocp.guess import Trajectory
 from ..ocp.problem import SolverSettings
 from ..ocp.solution import Solution
 from ..ocp.transcription import Periodicity, collocate
-from ..study.subjects import FACTOR_NAMES, pair_factors
+from ..study.subjects import FACTOR_NAMES, SubjectError, pair_factors
 from .base import JobResult, TaskError
 from .options import parse
 from .options.gait3d import Gait3DOptions
@@ -152,7 +158,10 @@ def muscle_factors(model, subject: dict) -> dict[str, np.ndarray]:
         raise TaskError("subject: a gait3d subject needs the study's seed and muscle_sd (a study expanded "
                         "for task gait3d carries them)")
     pairs, which = muscle_pairs(model.muscles)
-    drawn = pair_factors(subject["seed"], subject["index"], len(pairs), subject["muscle_sd"])
+    try:
+        drawn = pair_factors(subject["seed"], subject["index"], len(pairs), subject["muscle_sd"])
+    except SubjectError as exc:  # a non-positive factor: subjects.muscle_sd near its limit
+        raise TaskError(f"subject: {exc}") from None
     return {FACTOR_BLOCKS[name]: np.asarray(values)[which] for name, values in drawn.items()}
 
 

@@ -134,50 +134,47 @@ def test_planar_subjects_carry_no_3d_stream(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def muscles():
+def able():
     from gaitstudy.tasks.standing3d import model_of
-    return model_of(None).muscles
+    return model_of(None)
 
 
-class _Muscles:
-    def __init__(self, names):
-        self.muscles = names
-
-
-def test_subject_factors_are_per_muscle_pair_and_deterministic(muscles):
+def test_subject_factors_are_per_muscle_pair_and_deterministic(able):
     from gaitstudy.tasks.gait3d import muscle_factors, muscle_pairs
-    pairs, which = muscle_pairs(muscles)
+    muscles = able.muscles
+    pairs, _ = muscle_pairs(muscles)
     assert len(muscles) == 92 and len(pairs) == 46 and "ercspn" in pairs
-    a = muscle_factors(_Muscles(muscles), SUBJECT)
+    a = muscle_factors(able, SUBJECT)
     assert set(a) == {"fiso_n", "lceopt_m", "vmax_lceopt_per_s", "t_act_s", "t_deact_s", "width_sq"}
-    b = muscle_factors(_Muscles(muscles), dict(SUBJECT))
+    b = muscle_factors(able, dict(SUBJECT))
     for name, values in a.items():
         np.testing.assert_array_equal(values, b[name])
         for i, m in enumerate(muscles):
             if m.endswith("_r"):
                 assert values[i] == values[muscles.index(m[:-2] + "_l")]  # r and l share a factor
-    other = muscle_factors(_Muscles(muscles), {**SUBJECT, "index": 4})
+    other = muscle_factors(able, {**SUBJECT, "index": 4})
     assert not np.any(a["fiso_n"] == other["fiso_n"])
-    flat = muscle_factors(_Muscles(muscles), {**SUBJECT, "muscle_sd": 0.0})
+    flat = muscle_factors(able, {**SUBJECT, "muscle_sd": 0.0})
     assert all(np.all(v == 1.0) for v in flat.values())
     with pytest.raises(TaskError, match="seed and muscle_sd"):
-        muscle_factors(_Muscles(muscles), {"index": 0, "mass_kg": 70.0, "height_m": 1.7})
+        muscle_factors(able, {"index": 0, "mass_kg": 70.0, "height_m": 1.7})
+    with pytest.raises(TaskError, match="subject: subject 3: drew a non-positive"):
+        muscle_factors(able, {**SUBJECT, "muscle_sd": 0.49})
 
 
-def test_subject_factors_have_the_studys_sd_over_many_subjects(muscles):
+def test_subject_factors_have_the_studys_sd_over_many_subjects(able):
     from gaitstudy.tasks.gait3d import muscle_factors, muscle_pairs
-    _, which = muscle_pairs(muscles)
+    _, which = muscle_pairs(able.muscles)
     first = [which.index(k) for k in range(46)]  # one muscle per pair
-    draws = np.array([[muscle_factors(_Muscles(muscles), {**SUBJECT, "index": i})[b][first]
+    draws = np.array([[muscle_factors(able, {**SUBJECT, "index": i})[b][first]
                        for b in ("fiso_n", "t_deact_s")] for i in range(300)])
     assert draws.mean() == pytest.approx(1.0, abs=0.002)
     assert draws.std() == pytest.approx(0.05, rel=0.03)
 
 
-def test_the_subject_sets_the_body_of_the_model(muscles):
+def test_the_subject_sets_the_body_of_the_model(able):
     from gaitstudy.tasks.gait3d import parameters
-    from gaitstudy.tasks.standing3d import model_of
-    model = model_of(None)
+    model = able
     opts = parse(Gait3DOptions, {"model": {"friction_velocity_m_per_s": 0.01}})
     P = model.param_layout.unpack(parameters(model, opts, SUBJECT))
     assert P["mass_scale"][0] * model.model_mass_kg == pytest.approx(68.0)

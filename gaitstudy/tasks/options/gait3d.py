@@ -112,8 +112,8 @@ class SolverOptions(GaitSolverOptions):
     blocks always run in CasADi's virtual machine (gcc cannot compile them), so ``compile`` has no effect
     on them."""
 
-    tol: Tolerance = Field(1e-4, description="IPOPT tol, 0 < tol <= 1; default 1e-4 (module docstring of "
-                                             "gaitstudy.tasks.gait3d: the measured cost of 1e-6)")
+    tol: Tolerance = Field(1e-4, description="IPOPT tol, 0 < tol <= 1; default 1e-4 (gaitstudy.tasks.gait3d's "
+                                             "docstring: 1e-6 measured)")
 
 
 @register
