@@ -91,8 +91,8 @@ def gait3d_data(phases) -> TrackingData:
     """The 3D reference (`model.osim.reference_gait3d`) at ``phases``: 17 angles then 6 GRF
     components (its order), their SDs; the duration's SD is Winter's (0.05 s: one subject's two
     strides give no usable spread)."""
-    from ..model.osim.reference_gait3d import load_gait3d_reference
-    ref = load_gait3d_reference().at(phases)
+    from ..model.osim.reference_gait3d import shipped_reference
+    ref = shipped_reference().at(phases)
     return TrackingData(
         phases=np.asarray(phases, dtype=float),
         mean=np.vstack([ref.angles_mean_rad, ref.grf_mean_bw]).T,

@@ -54,7 +54,7 @@ from typing import Mapping, Optional
 import casadi as ca
 import numpy as np
 
-from ..model.osim.reference_gait3d import load_gait3d_reference
+from ..model.osim.reference_gait3d import shipped_reference
 from ..ocp.continuation import friction_continuation
 from ..ocp.guess import Trajectory
 from ..ocp.problem import SolverSettings
@@ -194,7 +194,7 @@ def outcomes(model, sol, problem) -> dict:
     signals = {name: np.asarray(v) for name, v in zip(model.output_names, values)}
     X = np.asarray(Xc)
     angles = {name: X[i] for i, name in enumerate(model.coordinates)}
-    ref = load_gait3d_reference().at(sol.phases)
+    ref = shipped_reference().at(sol.phases)
     present = model.control_bounds()[1][:model.nm] > 0
     out = cycle_outcomes(sol.T, sol.speed_m_per_s, sol.model["mass_kg"], sol.model["height_m"])
     out.update(hip_angle_peaks(angles))

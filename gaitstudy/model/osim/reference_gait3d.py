@@ -28,6 +28,7 @@ OpenSim's ground axes (x forward, y up, z right), the force of the ground on the
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -102,6 +103,13 @@ def _scalars(path: Path) -> dict[str, float]:
             raise ValueError(f"{path}: key {key!r} must be a positive number, got {value!r}")
         out[key] = float(value)
     return out
+
+
+@lru_cache(maxsize=1)
+def shipped_reference() -> Gait3DReference:
+    """The shipped reference (DEFAULT_PATH), read once per process: every solve's NLP parameters and
+    every job's outcomes read it."""
+    return load_gait3d_reference()
 
 
 def load_gait3d_reference(path: str | Path | None = None) -> Gait3DReference:
