@@ -8,8 +8,9 @@ shoulder + 1e-3 regularisation, eq 4.14; IPOPT tol 1e-4; one process, BLAS threa
                              (ocp.continuation.FRICTION_VELOCITIES), one row per step
 Each row: status, iterations, solve s, s per iteration, objective, and the split of the solve time
 into function evaluations (objective, gradient, constraints, Jacobian, Hessian) and IPOPT's own
-(linear algebra and bookkeeping), as ``bench gait``.  The 3D point Jacobian and Hessian run in
-CasADi's virtual machine (too large for gcc: ocp.point_blocks.MAX_COMPILED_INSTRUCTIONS).
+(linear algebra and bookkeeping), as ``bench gait``.  The point blocks are compiled (the 3D Jacobian
+and Hessian in column blocks: ocp.point_blocks.MAX_COMPILED_INSTRUCTIONS); a cold cache adds their
+compile to the setup row.
 """
 
 from __future__ import annotations

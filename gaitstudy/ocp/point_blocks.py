@@ -24,6 +24,7 @@ from the blocks in the virtual machine, 2.7 ms compiled; a Jacobian call 3.3, 3.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -32,19 +33,20 @@ import casadi as ca
 
 from ..model.codegen import compile_function
 
-# Blocks larger than this (SX instructions) stay in the virtual machine: gcc's memory grows faster
-# than the source.  Measured: the planar blocks have 2.5k-39k instructions (compiled in seconds); the
-# 3D model's point Jacobian, 560k instructions (14.9 MB of C), took more than 23 GB in gcc -O1 and
-# -O0 alike before it was stopped; its Hessian has 1.04M.  Its value blocks (18k-52k) compile.
-MAX_COMPILED_INSTRUCTIONS = 100_000
+# Blocks larger than this (SX instructions) are compiled in column blocks of at most this size: gcc's
+# time and memory grow faster than the source.  Measured (gcc -O1, one core): 92k instructions 8 s and
+# 0.43 GB; 195k 23 s and 0.75 GB; 284k 73 s and 4.3 GB; the 3D model's whole point Jacobian (560k,
+# 14.9 MB of C) more than 23 GB, stopped.  The planar blocks have 2.5k-39k and compile whole.
+MAX_COMPILED_INSTRUCTIONS = 200_000
 
 
 def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Function]:
     """From ``point(y, p) -> (F, Q)``: ``value(y, p) -> (F, Q)``, ``value_q(y, p) -> Q``,
     ``jacobian(y, p) -> (dF/dy, dQ/dy)``, ``vjp_q(y, p, mu_Q) -> (dQ/dy)' mu_Q`` and
-    ``hessian(y, p, mu_F, mu_Q) -> (d2 w/dy2, dw/dy, dQ/dy)`` with w = mu_F' F + mu_Q' Q (SX; C with
-    ``compile`` for blocks of at most MAX_COMPILED_INSTRUCTIONS, unless the cache cannot be written
-    or the compiler fails: then SX, with a warning)."""
+    ``hessian(y, p, mu_F, mu_Q) -> (d2 w/dy2, dw/dy, dQ/dy)`` with w = mu_F' F + mu_Q' Q (SX; with
+    ``compile``, C: a block of more than MAX_COMPILED_INSTRUCTIONS as the horzcat of column blocks
+    (:func:`column_blocks`); SX, with a warning, when the cache cannot be written or the compiler
+    fails)."""
     y, p = ca.SX.sym("y", point.size1_in(0)), ca.SX.sym("p", point.size1_in(1))
     F, Q = point(y, p)
     mu_f, mu_q = ca.SX.sym("mu_F", F.shape[0]), ca.SX.sym("mu_Q", Q.shape[0])
@@ -57,15 +59,56 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         "hessian": ca.Function("point_hessian", [y, p, mu_f, mu_q],
                                [weighted_h, weighted_g, ca.jacobian(Q, y)]),
     }
-    small = [k for k, f in functions.items() if f.n_instructions() <= MAX_COMPILED_INSTRUCTIONS]
-    if not compile or not small:
+    if not compile:
         return functions
-    try:  # gcc runs in parallel: the Hessian's 4-5 s beside the other four (measured: 6.2 -> 4.7 s)
-        with ThreadPoolExecutor(max_workers=len(small)) as pool:
-            return {**functions, **dict(zip(small, pool.map(compile_function, [functions[k] for k in small])))}
+    pieces = {k: [f] for k, f in functions.items()}
+    if functions["jacobian"].n_instructions() > MAX_COMPILED_INSTRUCTIONS:
+        pieces["jacobian"] = column_blocks("point_jacobian", [y, p], lambda c: [ca.jacobian(F, c), ca.jacobian(Q, c)], y)
+    if functions["hessian"].n_instructions() > MAX_COMPILED_INSTRUCTIONS:
+        pieces["hessian"] = [ca.Function("point_hessian_gradients", [y, p, mu_f, mu_q], [weighted_g, ca.jacobian(Q, y)]),
+                             *column_blocks("point_hessian", [y, p, mu_f, mu_q], lambda c: [ca.jacobian(weighted_g, c)], y)]
+    try:
+        compiled = _compile_all([f for fs in pieces.values() for f in fs])
     except (OSError, subprocess.CalledProcessError) as exc:  # no writable cache, or the compiler failed
         warnings.warn(f"point blocks not compiled ({exc}); they run in CasADi's virtual machine")
         return functions
+    out = {k: compiled[fs[0].name()] for k, fs in pieces.items() if len(fs) == 1}
+    if "jacobian" not in out:
+        out["jacobian"] = _horzcat("point_jacobian", [compiled[f.name()] for f in pieces["jacobian"]], 2)
+    if "hessian" not in out:  # (d2 w/dy2 from its columns, then dw/dy and dQ/dy)
+        gradients, *columns = (compiled[f.name()] for f in pieces["hessian"])
+        hessian = _horzcat("point_hessian_columns", columns, 1)
+        mx = [ca.MX.sym(n, gradients.sparsity_in(i)) for i, n in enumerate(gradients.name_in())]
+        out["hessian"] = ca.Function("point_hessian", mx, [hessian(*mx), *gradients(*mx)])
+    return out
+
+
+def column_blocks(name: str, inputs: list, outputs_of, y: ca.SX, columns: range | None = None) -> list[ca.Function]:
+    """Functions ``<name>_<first>_<stop>(inputs) -> outputs_of(y[first:stop])`` for contiguous column
+    ranges covering ``columns`` (all of y by default), each of at most MAX_COMPILED_INSTRUCTIONS
+    instructions (or a single column), found by halving a range that is larger."""
+    columns = columns if columns is not None else range(y.shape[0])
+    function = ca.Function(f"{name}_{columns.start}_{columns.stop}", inputs, outputs_of(y[columns.start:columns.stop]))
+    if function.n_instructions() <= MAX_COMPILED_INSTRUCTIONS or len(columns) == 1:
+        return [function]
+    middle = columns.start + len(columns) // 2
+    return (column_blocks(name, inputs, outputs_of, y, range(columns.start, middle))
+            + column_blocks(name, inputs, outputs_of, y, range(middle, columns.stop)))
+
+
+def _compile_all(functions: list[ca.Function]) -> dict[str, ca.Function]:
+    """Compiled equivalents by name; gcc runs on as many threads as there are cores (measured on the
+    planar blocks, 2 cores: 6.2 -> 4.7 s beside one at a time)."""
+    with ThreadPoolExecutor(max_workers=min(len(functions), os.cpu_count() or 1)) as pool:
+        return {f.name(): compiled for f, compiled in zip(functions, pool.map(compile_function, functions))}
+
+
+def _horzcat(name: str, blocks: list[ca.Function], n_out: int) -> ca.Function:
+    """One Function whose outputs are the horzcat of the blocks' outputs (same inputs)."""
+    mx = [ca.MX.sym(n, blocks[0].sparsity_in(i)) for i, n in enumerate(blocks[0].name_in())]
+    calls = [block(*mx) for block in blocks]
+    calls = [c if isinstance(c, (list, tuple)) else [c] for c in calls]
+    return ca.Function(name, mx, [ca.horzcat(*[c[k] for c in calls]) for k in range(n_out)])
 
 
 def ipopt_solver(name: str, ell: ca.Function, point: ca.Function, nodes: int, model_slice: slice,

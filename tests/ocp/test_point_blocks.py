@@ -110,9 +110,10 @@ def test_compiled_blocks_give_the_virtual_machine_values(tmp_path, monkeypatch):
 
 
 @pytest.mark.skipif(not compiler_available(), reason="no C compiler")
-def test_blocks_above_the_instruction_limit_stay_in_the_virtual_machine(tmp_path, monkeypatch):
-    """With the limit between the planar value (4.7k) and Jacobian (13.9k) blocks, only the smaller
-    blocks become libraries; the NLP's derivatives are the same."""
+def test_blocks_above_the_instruction_limit_are_compiled_in_column_blocks(tmp_path, monkeypatch):
+    """With the limit between the planar value (4.7k) and Jacobian (13.9k) blocks, the Jacobian and
+    the Hessian become several libraries of contiguous columns, each within the limit; the NLP's
+    derivatives are the virtual machine's."""
     from gaitstudy.ocp import nlp, point_blocks
     monkeypatch.setenv("GAITSTUDY_CACHE", str(tmp_path))
     monkeypatch.setattr(point_blocks, "MAX_COMPILED_INSTRUCTIONS", 10_000)
@@ -120,16 +121,36 @@ def test_blocks_above_the_instruction_limit_stay_in_the_virtual_machine(tmp_path
     model = _model(kind)
     compiled_problem = replace(problem, solver=SolverSettings(compile=True))
     s = structure_of(model, compiled_problem)
-    blocks = point_blocks.point_derivatives(nlp._point_function(s, model), compile=True)
-    sizes = point_blocks.point_derivatives(nlp._point_function(s, model), compile=False)
-    for name, block in blocks.items():
-        small = sizes[name].n_instructions() <= 10_000
-        assert block.is_a("SXFunction") != small, name
+    point = nlp._point_function(s, model)
+    blocks = point_blocks.point_derivatives(point, compile=True)
+    assert all(not block.is_a("SXFunction") for block in blocks.values())
     libraries = {path.name.rsplit("_", 1)[0] for path in (tmp_path / "codegen").glob("*.so")}
-    assert libraries == {f.name() for k, f in sizes.items() if f.n_instructions() <= 10_000}
-    assert "point_hessian" not in libraries and "point_value" in libraries
+    assert {"point_value", "point_value_q", "point_vjp_q", "point_hessian_gradients"} <= libraries
+    assert "point_jacobian" not in libraries and "point_hessian" not in libraries
+    n_y = point.size1_in(0)
+    for name in ("point_jacobian", "point_hessian"):
+        ranges = sorted(tuple(int(k) for k in lib[len(name) + 1:].split("_")) for lib in libraries
+                        if lib.startswith(name + "_") and lib[len(name) + 1].isdigit())
+        assert len(ranges) > 1 and ranges[0][0] == 0 and ranges[-1][1] == n_y, name
+        assert all(first[1] == second[0] for first, second in zip(ranges, ranges[1:])), name
     plain = build(structure_of(model, problem), model)
     _assert_same_functions(build(s, model), plain, *_point(plain, model, problem, seed=2))
+
+
+def test_column_blocks_cover_the_columns_within_the_limit(monkeypatch):
+    from gaitstudy.ocp import point_blocks
+    monkeypatch.setattr(point_blocks, "MAX_COMPILED_INSTRUCTIONS", 40)
+    y = ca.SX.sym("y", 7)
+    expression = ca.vertcat(ca.sin(y[0] * y[1]) * ca.exp(ca.sum1(y)), ca.cos(ca.sum1(y ** 3)), y[6] ** 2)
+    blocks = point_blocks.column_blocks("b", [y], lambda c: [ca.jacobian(expression, c)], y)
+    ranges = [tuple(int(k) for k in b.name().split("_")[-2:]) for b in blocks]
+    assert len(blocks) > 1 and ranges[0][0] == 0 and ranges[-1][1] == 7
+    assert all(first[1] == second[0] for first, second in zip(ranges, ranges[1:]))
+    assert all(b.n_instructions() <= 40 or stop - first == 1 for b, (first, stop) in zip(blocks, ranges))
+    value = np.linspace(0.1, 0.7, 7)
+    joined = np.hstack([ca.DM(b(value)).full() for b in blocks])
+    whole = ca.Function("whole", [y], [ca.jacobian(expression, y)])
+    np.testing.assert_allclose(joined, ca.DM(whole(value)).full(), rtol=1e-14)
 
 
 def _assert_same_functions(built, reference, x, P, lam_f, lam_g):

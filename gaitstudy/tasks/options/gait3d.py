@@ -108,9 +108,9 @@ class StartOptions(Section):
 
 
 class SolverOptions(GaitSolverOptions):
-    """IPOPT settings (SolverSettings; tolerances apply to the scaled problem).  The 3D point derivative
-    blocks always run in CasADi's virtual machine (gcc cannot compile them), so ``compile`` has no effect
-    on them."""
+    """IPOPT settings (SolverSettings; tolerances apply to the scaled problem).  ``compile``: the 3D
+    point Jacobian and Hessian are compiled in column blocks (ocp.point_blocks), about 8 min of gcc per
+    model (ABLE, TTA) the first time on this machine, then cached."""
 
     tol: Tolerance = Field(1e-4, description="IPOPT tol, 0 < tol <= 1; default 1e-4 (gaitstudy.tasks.gait3d's "
                                              "docstring: 1e-6 measured)")
