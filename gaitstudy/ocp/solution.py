@@ -17,9 +17,14 @@ import numpy as np
 from ..npz import write_npz
 from .transcription import cycle_fraction, point_phases
 
+#: The model outputs a solution keeps over its points (those the model has): planar, then the 3D
+#: model's intersegmental hip and knee loads in femur axes (force N, moment N m), resultant forces
+#: (N/kg) and knee abduction moment (N m/kg/m) per side (model.osim.joint_loads).
 SIGNALS = ("joint_moments", "grf", "grf_bw", "muscle_forces", "ce_forces", "force_length", "lce_m",
            "vce_m_per_s", "activations", "joint_contact_forces", "joint_contact_forces_bw",
-           "contact_positions", "points")
+           "contact_positions", "points",
+           *(f"{name}_{side}" for name in ("hip_load_femur", "knee_load_femur", "hip_force_per_kg", "knee_force_per_kg",
+                                           "knee_abduction_moment_per_kg_m") for side in ("r", "l")))
 
 
 @dataclass

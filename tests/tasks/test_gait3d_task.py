@@ -307,6 +307,23 @@ def test_the_saved_trajectory_is_a_warm_start(solved):
         warm_start(model, path, p, parse(Gait3DOptions, {"problem": {"nodes": 10}}).gait_problem())
 
 
+def test_the_saved_trajectory_keeps_the_joint_loads_of_the_outcomes(solved):
+    """The report's load figures read these signals: their maxima are the outcomes' peaks, and the
+    femur-axis loads' force rows (F xyz, then M xyz): its norm per kg is the resultant force per kg."""
+    result, path = solved
+    with np.load(path) as saved:
+        signals = {k[len("signal_"):]: saved[k] for k in saved.files if k.startswith("signal_")}
+    for s in ("r", "l"):
+        assert signals[f"hip_force_per_kg_{s}"].max() == pytest.approx(result.outcomes[f"peak_hip_force_{s}_n_per_kg"])
+        assert signals[f"knee_abduction_moment_per_kg_m_{s}"].max() == pytest.approx(
+            result.outcomes[f"peak_knee_abduction_moment_{s}_nm_per_kg_m"])
+        for joint in ("hip", "knee"):
+            load = signals[f"{joint}_load_femur_{s}"]
+            assert load.shape == (6, 8)
+            np.testing.assert_allclose(np.linalg.norm(load[:3], axis=0) / MODEL_MASS_KG,
+                                       signals[f"{joint}_force_per_kg_{s}"].ravel(), rtol=1e-9)
+
+
 def test_a_failed_solve_is_a_failed_result():
     from gaitstudy.tasks.gait3d import solve
     result = solve({**SOLVE_OPTIONS, "solver": {"compile": False, "max_iter": 2}}, 0, None)
