@@ -5,6 +5,7 @@
   statistics.py  RM-ANOVA, post-hoc tests, rm-correlation, Pearson, Pareto front
   tables.py      the study tables (DataFrames) and their CSV/Markdown files
   figures.py     gait-cycle figures, stick figures, Pareto front (matplotlib Agg, PNG)
+  gait3d_figures.py  chapter IV's 3D gait figures 16-25 (legs, loads, trunk and arms per condition)
   mot.py         OpenSim .mot export of a trajectory
   against.py     two runs of one study compared: jobs in another optimum, decisions that flip
   robustness.py  the family's decisions under each start of a study with starts

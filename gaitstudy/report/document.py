@@ -11,8 +11,9 @@
                           another run to compare (``other_run``): against_jobs, against_decisions
   report/figures/*.png    gait: joint_angles, joint_moments, grf, muscle_forces, joint_contact_forces,
                           stick_figure, figure18; noisy_gait: foot_clearance, walk_curves,
-                          thigh_excitations, cycle_convergence (walks.py); other tasks:
-                          task_trajectories; pareto_front; condition_comparison (the tested outcomes);
+                          thigh_excitations, cycle_convergence (walks.py); gait3d: gait3d_figure16-25
+                          (.png and .csv, gait3d_figures.py); other tasks: task_trajectories;
+                          pareto_front; condition_comparison (the tested outcomes);
                           gait with replicates: best_joint_angles, best_excitations (figure 36 analogue)
   report/motion/*.mot     with motion=True: each analysed job's trajectory for OpenSim (mot.py)
 
@@ -31,7 +32,7 @@ import pandas as pd
 
 from gaitstudy import __version__
 
-from . import figures, tables
+from . import figures, gait3d_figures, tables
 from . import statistics as st
 from .against import OBJECTIVE_RTOL, Against, against
 from .lab_trials import trial_costs
@@ -268,9 +269,13 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
 
     doc.add("## Figures", "")
     made = []
-    loader = {"gait": load_trajectory, "noisy_gait": load_walk}.get(task, load_series)
-    groups, notes = analysed_trajectories(results, analysis, loader)
-    doc.notes(notes)
+    if task == "gait3d":  # chapter IV's figures 16-25 read their own jobs (every successful one)
+        groups = {}
+        _gait3d_figures(doc, results)
+    else:
+        loader = {"gait": load_trajectory, "noisy_gait": load_walk}.get(task, load_series)
+        groups, notes = analysed_trajectories(results, analysis, loader)
+        doc.notes(notes)
     if task == "noisy_gait":
         for kind, draw in WALK_FIGURES.items():
             made.append((kind, *draw(groups, root / "figures" / f"{kind}.png")))
@@ -281,7 +286,7 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
             made.append((kind, *figures.gait_figure(groups, kind, root / "figures" / f"{kind}.png")))
         made.append(("stick_figure", *figures.stick_figure(groups, root / "figures" / "stick_figure.png")))
         made.append(("figure18", *figures.figure18(groups, root / "figures" / "figure18.png")))
-    else:
+    elif task != "gait3d":
         made.append(("task_trajectories", *series_figure(groups, root / "figures" / "task_trajectories.png")))
     if analysis.outcomes:
         flagged = {}
@@ -308,6 +313,23 @@ def _write(results: StudyResults, root: Path, analysis: tables.Analysis, correla
                 doc.add(f"- {condition}: [{path.name}](motion/{path.name})")
         doc.add("")
     (root / "report.md").write_text("\n".join(doc.lines).rstrip() + "\n")
+
+
+def _gait3d_figures(doc: _Doc, results: StudyResults) -> None:
+    """The figure 16-25 analogues of a gait3d study (gait3d_figures.py), each with its caption and
+    data file, the notes on what was left out and the heel strike each job's curves start at."""
+    drawn = gait3d_figures.write_figures(results, doc.root / "figures")
+    doc.add("Chapter IV's 3D gait figures (section 4.3, figures 16-25): ABLE against TTA in the reference "
+            "alignment, then the reference against each alignment family the study has. Every successful job "
+            "counts (one per subject and condition), not only the subjects complete in every condition.", "")
+    doc.notes(drawn.notes)
+    for made in drawn.made:
+        doc.add(f"### {made.title}", "", f"![{made.title}](figures/{made.png.name})", "", made.caption, "",
+                f"Data: [{made.csv.name}](figures/{made.csv.name})", "")
+    doc.add("Heel strike of the prosthesis side (right for able-bodied models) per job, % of the simulated "
+            f"cycle: the upward crossing of {gait3d_figures.HEEL_STRIKE_BW:g} BW by that foot's vertical GRF "
+            "(found: False means none, the curves then start at phase 0).", "")
+    doc.table(drawn.heel_strikes, "gait3d_heel_strikes")
 
 
 def _metabolic_models_section(doc: _Doc, results: StudyResults, root: Path) -> None:
