@@ -7,11 +7,13 @@ solver; their field descriptions are the reference).  The body: the job's study 
 (mass, height; BMI = mass / height^2, and the 3D muscle factors of :func:`muscle_factors`), else
 options.subject.  Starts: a job with a guess job solves once from that job's solution (carried to
 this body by `standing3d.rescale`; a no-op within one subject) at the model's friction velocity v0, with
-IPOPT's warm-start settings; a job without one starts from the 3D reference data and goes down the
-friction continuation (`ocp.continuation.friction_continuation`, start.friction_velocities_m_per_s,
-then the model's v0).  ``seed`` and ``random_start`` are unused (the starts are deterministic).  A
-failed solve (or a chain that stops at a failed step) is a JobResult with success False, never an
-exception; bad options, a subject or a guess solution the task cannot use raise TaskError.
+IPOPT's warm-start settings; a job without one starts from the 3D reference data, or from the shipped
+solution REFERENCE_SOLUTION carried to the body (start.guess), and goes down the friction continuation
+(`ocp.continuation.friction_continuation`, start.friction_velocities_m_per_s below the shipped
+solution's v0, then the model's v0).  ``seed`` and ``random_start`` are unused (the starts are
+deterministic).  A failed solve (or a chain that stops at a failed step) is a JobResult with success
+False, never an exception; bad options, a subject or a guess solution the task cannot use raise
+TaskError.
 
 IPOPT's tol defaults to 1e-4 here (the planar gait's 1e-8 is out of reach in time): measured at 20
 points (about 0.35 s an iteration; studies/alignment_3d_pilot.yaml has the figures), the warm jobs
@@ -78,6 +80,9 @@ FACTOR_BLOCKS = dict(zip(FACTOR_NAMES, ("fiso_n", "lceopt_m", "vmax_lceopt_per_s
 #: The pelvis translations a warm start carries to another body (pelvis_tx is the walking progression,
 #: fixed by the speed and the periodicity).
 BODY_TRANSLATIONS = ("pelvis_ty", "pelvis_tz")
+#: start.guess 'reference': a 3D able-bodied solution (8 points, 1 m/s, v0 0.1 m/s; how it was made:
+#: tools/gait3d_reference/make_reference_solution.py)
+REFERENCE_SOLUTION = Path(__file__).resolve().parents[1] / "data" / "reference_gait3d.npz"
 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
@@ -93,8 +98,14 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
         if guess is not None:
             start, velocities = warm_start(model, guess, p, problem), ()
         else:
-            v0 = opts.model.friction_velocity_m_per_s
-            start, velocities = "reference_data", opts.start.friction_velocities_m_per_s
+            v0, velocities = opts.model.friction_velocity_m_per_s, opts.start.friction_velocities_m_per_s
+            if opts.start.guess == "reference":
+                shipped = load_solution(REFERENCE_SOLUTION, "start.guess: reference")
+                start = carried(model, shipped, p, problem, f"start.guess: reference ({REFERENCE_SOLUTION.name})")
+                velocities = tuple(v for v in velocities if v < _v0(shipped))
+                label = f"reference solution (v0 {_v0(shipped):g} m/s)"
+            else:
+                start = "reference_data"
             label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])
         chain = friction_continuation(model, problem, start, p=p, velocities=velocities)
         sol = chain[-1]
@@ -166,20 +177,28 @@ def muscle_factors(model, subject: dict) -> dict[str, np.ndarray]:
 
 
 def warm_start(model, path: Path, p: np.ndarray, problem):
-    """The guess job's solution (a `Solution.save` file) as a start for the body p: states and
-    controls carried by `standing3d.rescale` (BODY_TRANSLATIONS); TaskError if it is not a solution of
-    this model's size, or has other points or speed (the core's resampling is the planar model's)."""
+    """The guess job's solution (a `Solution.save` file) as a start for the body p (:func:`carried`)."""
+    return carried(model, load_solution(path, "guess"), p, problem, "guess: the guess job's solution")
+
+
+def load_solution(path: Path, what: str) -> Solution:
+    """A `Solution.save` file; TaskError naming ``what`` and the file if it is not one."""
     try:
-        sol = Solution.load(path)
+        return Solution.load(path)
     except (KeyError, ValueError, OSError) as exc:
-        raise TaskError(f"guess: {path} is not a gait solution ({exc})") from None
+        raise TaskError(f"{what}: {path} is not a gait solution ({exc})") from None
+
+
+def carried(model, sol: Solution, p: np.ndarray, problem, what: str) -> Trajectory:
+    """``sol`` as a start for the body p: states and controls carried by `standing3d.rescale`
+    (BODY_TRANSLATIONS); TaskError naming ``what`` if it is not a solution of this model's size, or has
+    other points or speed (the core's resampling is the planar model's)."""
     if sol.X.shape[0] != model.nx or sol.U.shape[0] != model.nu or sol.model_p.shape != (model.np,):
-        raise TaskError(f"guess: {path} is a solution of another model (states {sol.X.shape[0]}, "
+        raise TaskError(f"{what} is a solution of another model (states {sol.X.shape[0]}, "
                         f"controls {sol.U.shape[0]}; gait3d: {model.nx}, {model.nu})")
     if sol.nodes != problem.nodes or not math.isclose(sol.speed_m_per_s, problem.speed_m_per_s, rel_tol=1e-12):
-        raise TaskError(f"guess: the guess job's solution has {sol.nodes} points at {sol.speed_m_per_s:g} m/s; "
-                        f"a gait3d warm start needs the job's {problem.nodes} points and "
-                        f"{problem.speed_m_per_s:g} m/s")
+        raise TaskError(f"{what} has {sol.nodes} points at {sol.speed_m_per_s:g} m/s; a gait3d warm start "
+                        f"needs the job's {problem.nodes} points and {problem.speed_m_per_s:g} m/s")
     X, U = rescale(model, sol.X, sol.U, sol.model_p, p, translations=BODY_TRANSLATIONS)
     return Trajectory(X, U, sol.T, sol.speed_m_per_s)
 

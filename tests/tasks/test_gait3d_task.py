@@ -329,3 +329,28 @@ def test_a_failed_solve_is_a_failed_result():
     result = solve({**SOLVE_OPTIONS, "solver": {"compile": False, "max_iter": 2}}, 0, None)
     assert not result.success and result.outcomes == {} and result.iterations == 2
     assert "Maximum_Iterations_Exceeded" in result.status
+
+
+# ------------------------------------------------------------------------------ the shipped solution
+def test_the_shipped_solution_starts_a_warm_chain_below_its_friction_velocity():
+    """start.guess 'reference': the shipped 8-point solution (v0 0.1 m/s) carried to another body, then
+    only the friction steps below its v0 (0.03 m/s) and the model's own (0.01 m/s)."""
+    from gaitstudy.ocp.solution import Solution
+    from gaitstudy.tasks.gait3d import REFERENCE_SOLUTION, solve
+    shipped = Solution.load(REFERENCE_SOLUTION)
+    assert shipped.nodes == 8 and shipped.speed_m_per_s == 1.0
+    options = {"model": {"friction_velocity_m_per_s": 0.01}, "problem": {"nodes": 8},
+               "start": {"guess": "reference", "friction_velocities_m_per_s": [0.3, 0.1, 0.03]},
+               "solver": {"compile": False, "tol": 1e-3}}
+    result = solve(options, 0, None, subject=SUBJECT)
+    assert result.success, result.status
+    assert result.attempts[0]["start"] == "reference solution (v0 0.1 m/s) -> v0 0.03 m/s -> v0 0.01 m/s"
+    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.03, 0.01]
+    assert result.outcomes["mass_kg"] == pytest.approx(SUBJECT["mass_kg"])
+
+
+def test_the_shipped_solution_refuses_other_points_or_speeds():
+    from gaitstudy.tasks.gait3d import solve
+    for problem, match in (({"nodes": 10}, "8 points"), ({"nodes": 8, "speed_m_per_s": 1.2}, "1 m/s")):
+        with pytest.raises(TaskError, match=rf"start.guess: reference \(reference_gait3d.npz\) has .*{match}"):
+            solve({"problem": problem, "start": {"guess": "reference"}, "solver": {"compile": False}}, 0, None)
