@@ -113,6 +113,15 @@ families:
     abs: 2.5e-4
     spread: {rel: 1.9e-4, abs: 1.0e-4}
     matters: {rel: 5.0e-3, abs: 1.5e-3}
+  # intersegmental joint forces per body mass (N/kg; the 3D model's hip and knee): the GRF floor, 1e-3
+  # BW = 9.8e-3 N/kg, and its relative tolerance.  Spread: regression/gait3d (warm from the shipped 3D
+  # solution) under the settings above, 2026-12-24: every value of the study bit for bit equal
+  - name: forces_per_mass
+    patterns: ["*_n_per_kg"]
+    rel: 1.5e-3
+    abs: 1.0e-2
+    spread: {rel: 0.0, abs: 0.0}
+    matters: {rel: 5.0e-3, abs: 5.0e-2}
   # joint angles (deg)
   - name: angles
     patterns: ["*_deg"]
