@@ -41,10 +41,13 @@
 # tenth, the metabolic cost (hypothesis 4), is not available for the 3D model.  Bonferroni over nine at
 # alpha 0.05 tests each at p < 0.0056 (the text: p = 0.005 for ten).
 #
-# Cost (not run whole): at 20 points an IPOPT iteration takes about 0.35 s in CasADi's virtual machine and
-# the pilot's jobs 1000-2200 iterations (5-13 min; ABLE down to 1e-4 about an hour); at 60 points an
-# iteration should cost about three times as much (it grows with the points: 0.19 s at 8), so expect
-# 0.5-1.5 h per job and a few hundred CPU hours for the 360 jobs (a cluster: `gaitstudy run --scheduler`).
+# Cost (not run whole): at 20 points an IPOPT iteration takes 0.24 s with the point blocks compiled (0.38 s
+# in CasADi's virtual machine; 100 iterations from the reference data, one core, 2026-12-24: Hessian
+# 81 ms, Jacobian 6 ms, IPOPT's own 144 ms), and the pilot's jobs 1000-2200 iterations (ABLE down to 1e-4
+# about an hour); at 60 points an iteration should cost about three times as much (it grows with the
+# points), so expect 0.5-1.5 h per job and a few hundred CPU hours for the 360 jobs (a cluster:
+# `gaitstudy run --scheduler`).  The first job of each model (ABLE, TTA) on a machine compiles its point
+# blocks: about 7 min of gcc on 2 threads (11 min on a loaded machine), then cached.
 name: alignment_3d
 description: chapter IV prosthesis alignment (Table III) in 3D predictive gait, 20 virtual subjects x 18 conditions
 task: gait3d

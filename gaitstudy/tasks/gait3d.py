@@ -16,8 +16,8 @@ False, never an exception; bad options, a subject or a guess solution the task c
 TaskError.
 
 IPOPT's tol defaults to 1e-4 here (the planar gait's 1e-8 is out of reach in time): measured at 20
-points (about 0.35 s an iteration; studies/alignment_3d_pilot.yaml has the figures), the warm jobs
-took 1000-2200 iterations at 1e-4; at 1e-6 one job solved that ended in a restoration failure at 1e-4
+points (0.35 s an iteration in the VM then; studies/alignment_3d_pilot.yaml has the figures), the warm
+jobs took 1000-2200 iterations at 1e-4; at 1e-6 one job solved that ended in a restoration failure at 1e-4
 (TTA/ADD2: 973 iterations) and one that solved at 1e-4 ran into 3000 iterations (TTA/FLE2), so the
 tighter tol is a study's retry, not the default.
 

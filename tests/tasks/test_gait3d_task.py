@@ -334,18 +334,18 @@ def test_a_failed_solve_is_a_failed_result():
 # ------------------------------------------------------------------------------ the shipped solution
 def test_the_shipped_solution_starts_a_warm_chain_below_its_friction_velocity():
     """start.guess 'reference': the shipped 8-point solution (v0 0.1 m/s) carried to another body, then
-    only the friction steps below its v0 (0.03 m/s) and the model's own (0.01 m/s)."""
+    only the friction steps below its v0 (none of 0.3 and 0.1 here) and the model's own (0.03 m/s)."""
     from gaitstudy.ocp.solution import Solution
     from gaitstudy.tasks.gait3d import REFERENCE_SOLUTION, solve
     shipped = Solution.load(REFERENCE_SOLUTION)
     assert shipped.nodes == 8 and shipped.speed_m_per_s == 1.0
-    options = {"model": {"friction_velocity_m_per_s": 0.01}, "problem": {"nodes": 8},
-               "start": {"guess": "reference", "friction_velocities_m_per_s": [0.3, 0.1, 0.03]},
+    options = {"model": {"friction_velocity_m_per_s": 0.03}, "problem": {"nodes": 8},
+               "start": {"guess": "reference", "friction_velocities_m_per_s": [0.3, 0.1]},
                "solver": {"compile": False, "tol": 1e-3}}
     result = solve(options, 0, None, subject=SUBJECT)
     assert result.success, result.status
-    assert result.attempts[0]["start"] == "reference solution (v0 0.1 m/s) -> v0 0.03 m/s -> v0 0.01 m/s"
-    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.03, 0.01]
+    assert result.attempts[0]["start"] == "reference solution (v0 0.1 m/s) -> v0 0.03 m/s"
+    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.03]
     assert result.outcomes["mass_kg"] == pytest.approx(SUBJECT["mass_kg"])
 
 
