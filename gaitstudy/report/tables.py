@@ -47,6 +47,7 @@ UNIT_SUFFIXES = (
     ("_nm_per_bw_m", "N m/(BW m)", "moment divided by body weight m g and body height"),
     ("_nm_per_kg_m", "N m/(kg m)", "moment divided by body mass and body height"),
     ("_nm_per_kg", "N m/kg", "moment divided by body mass"),
+    ("_n_per_kg", "N/kg", "force divided by body mass (Table IV's N/BW)"),
     ("_steps_per_min", "steps/min", ""),
     ("_j_per_kg", "J/kg", "energy per kg body mass"),
     ("_pct", "%", ""),
@@ -106,6 +107,21 @@ def outcome_definition(name: str) -> str:
     if m:
         extreme = "largest" if m[2] in ("flexion", "dorsiflexion") and m[1] != "knee" else "smallest"
         return f"peak {m[1]} {m[2]} angle, {SIDE_NAMES[m[3]]} side: the {extreme} angle over the cycle (model signs)"
+    m = re.fullmatch(r"peak_hip_(adduction|abduction|internal_rotation|external_rotation)_([rl])_deg", name)
+    if m:
+        extreme = "largest" if m[1] in ("adduction", "internal_rotation") else "smallest"
+        return (f"peak hip {m[1].replace('_', ' ')} angle, {SIDE_NAMES[m[2]]} side: the {extreme} angle over the "
+                f"cycle (model signs)")
+    m = re.fullmatch(r"peak_(hip|knee)_force_([rl])_n_per_kg", name)
+    if m:
+        return (f"peak resultant {m[1]} intersegmental force, {SIDE_NAMES[m[2]]} leg, per kg body mass (the total "
+                f"load across the joint, muscles included; not OpenSim's JointReaction load)")
+    m = re.fullmatch(r"peak_grf_(vertical|propulsive|braking|medial|lateral)_([rl])_bw", name)
+    if m:
+        return f"peak {m[1]} ground reaction force on the {SIDE_NAMES[m[2]]} foot, in body weights"
+    m = re.fullmatch(r"tracking_rms_(\w+)_deg", name)
+    if m:
+        return f"RMS difference of {m[1]} from the 3D tracking reference over the collocation points"
     m = re.fullmatch(r"peak_(hip|knee|ankle)_(\w+?)_moment_([rl])_nm_per_kg(_m)?", name)
     if m:
         return f"peak {m[1]} {m[2]} moment, {SIDE_NAMES[m[3]]} side, per kg{' and m height' if m[4] else ''}"

@@ -226,6 +226,7 @@ def test_pareto_front_per_subject(tmp_path):
     ("within_sd_GRF_y_l", "fraction"), ("within_sd_duration", "0 or 1"), ("speed_m_per_s", "m/s"),
     ("peak_knee_abduction_nm_per_bw_m", "N m/(BW m)"), ("peak_hip_moment_nm", "N m"), ("height_m", "m"),
     ("mass_kg", "kg"), ("stance_fraction", "fraction"), ("term_effort", ""),
+    ("peak_hip_force_l_n_per_kg", "N/kg"), ("peak_knee_abduction_moment_r_nm_per_kg_m", "N m/(kg m)"),
 ])
 def test_units_from_name_suffixes(name, unit):
     assert tables.outcome_unit(name) == unit
@@ -289,6 +290,12 @@ def test_posthoc_difference_is_flagged_only_after_a_significant_anova():
     ("cycle_duration_s_max", "s", "highest over"),
     ("scuff_fraction", "fraction", "below -1 mm"),
     ("gain_d", "", "derivative gain Kd"),
+    ("peak_hip_external_rotation_l_deg", "deg", "peak hip external rotation angle, left side: the smallest"),
+    ("peak_hip_adduction_r_deg", "deg", "the largest angle"),
+    ("peak_knee_force_l_n_per_kg", "N/kg", "peak resultant knee intersegmental force, left leg, per kg"),
+    ("peak_knee_abduction_moment_r_nm_per_kg_m", "N m/(kg m)", "peak knee abduction moment, right side, per kg and m"),
+    ("peak_grf_medial_r_bw", "BW", "peak medial ground reaction force on the right foot"),
+    ("tracking_rms_pelvis_list_deg", "deg", "RMS difference of pelvis_list from the 3D tracking reference"),
 ])
 def test_every_gait_outcome_family_has_a_unit_and_a_definition(name, unit, words):
     from gaitstudy.report.tables import outcome_definition, outcome_unit
