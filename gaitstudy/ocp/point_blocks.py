@@ -63,10 +63,12 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
         return functions
     pieces = {k: [f] for k, f in functions.items()}
     if functions["jacobian"].n_instructions() > MAX_COMPILED_INSTRUCTIONS:
-        pieces["jacobian"] = column_blocks("point_jacobian", [y, p], lambda c: [ca.jacobian(F, c), ca.jacobian(Q, c)], y)
+        pieces["jacobian"] = column_blocks("point_jacobian", [y, p],
+                                           lambda c: [ca.jacobian(F, c), ca.jacobian(Q, c)], y)
     if functions["hessian"].n_instructions() > MAX_COMPILED_INSTRUCTIONS:
-        pieces["hessian"] = [ca.Function("point_hessian_gradients", [y, p, mu_f, mu_q], [weighted_g, ca.jacobian(Q, y)]),
-                             *column_blocks("point_hessian", [y, p, mu_f, mu_q], lambda c: [ca.jacobian(weighted_g, c)], y)]
+        inputs = [y, p, mu_f, mu_q]
+        pieces["hessian"] = [ca.Function("point_hessian_gradients", inputs, [weighted_g, ca.jacobian(Q, y)]),
+                             *column_blocks("point_hessian", inputs, lambda c: [ca.jacobian(weighted_g, c)], y)]
     try:
         compiled = _compile_all([f for fs in pieces.values() for f in fs])
     except (OSError, subprocess.CalledProcessError) as exc:  # no writable cache, or the compiler failed
@@ -83,12 +85,14 @@ def point_derivatives(point: ca.Function, compile: bool) -> dict[str, ca.Functio
     return out
 
 
-def column_blocks(name: str, inputs: list, outputs_of, y: ca.SX, columns: range | None = None) -> list[ca.Function]:
+def column_blocks(name: str, inputs: list, outputs_of, y: ca.SX,
+                  columns: range | None = None) -> list[ca.Function]:
     """Functions ``<name>_<first>_<stop>(inputs) -> outputs_of(y[first:stop])`` for contiguous column
     ranges covering ``columns`` (all of y by default), each of at most MAX_COMPILED_INSTRUCTIONS
     instructions (or a single column), found by halving a range that is larger."""
     columns = columns if columns is not None else range(y.shape[0])
-    function = ca.Function(f"{name}_{columns.start}_{columns.stop}", inputs, outputs_of(y[columns.start:columns.stop]))
+    function = ca.Function(f"{name}_{columns.start}_{columns.stop}", inputs,
+                           outputs_of(y[columns.start:columns.stop]))
     if function.n_instructions() <= MAX_COMPILED_INSTRUCTIONS or len(columns) == 1:
         return [function]
     middle = columns.start + len(columns) // 2
