@@ -5,11 +5,12 @@
 # those not above 1e-3 are skipped).  2 subjects x 18 conditions = 36 jobs.
 #
 # NOT RUN WHOLE.  Run through dask (2026-12-24, 2 workers on this 2-core machine, compiled point blocks,
-# shared with other work) and stopped after 15 of 36 jobs: subject 0's ABLE, REF and 12 misalignments
-# solved but EXT1 and FLE2 (restoration failures, also on the tol 1e-6 retry); subject 1's ABLE failed
-# (its v0 0.01 step ran into 3000 iterations, on the retry too), so its jobs fall back to cold starts.
-# Earlier measurements, one job at a time in the VM, on subject 0 (2026-12-24, one job at a time, the other core busy; IPOPT tol 1e-4, about 0.35 s
-# per iteration at 20 points in CasADi's virtual machine):
+# shared with other work) and stopped after 15 of 36 jobs: subject 0's ABLE and REF solved, and 10 of
+# the 12 misalignments run (EXT1 and FLE2 ended in restoration failures, on the tol 1e-6 retry too);
+# subject 1's ABLE failed (its v0 0.01 step ran into 3000 iterations, on the retry too), so its jobs
+# fall back to cold starts.
+# Earlier measurements on subject 0 (2026-12-24, one job at a time, the other core busy; IPOPT tol 1e-4,
+# about 0.35 s per iteration at 20 points in CasADi's virtual machine):
 #   ABLE      cold, friction steps 0.1 -> 0.03 -> 0.01 -> 0.003 -> 1e-3 m/s: 758, 52, 103, 304, 358
 #             iterations (279, 16, 34, 105, 123 s), 574 s in all, objective 0.504.  Continued to the
 #             model's 1e-4, the 3e-4 step took 945 iterations (332 s) and the 1e-4 step ended in IPOPT's
