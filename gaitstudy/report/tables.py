@@ -103,15 +103,12 @@ def outcome_definition(name: str) -> str:
     m = re.fullmatch(r"cost_of_transport_(\w+)_j_per_kg_m", name)
     if m:
         return f"metabolic cost of transport, {m[1]} model, per kg body mass and metre, no basal rate"
-    m = re.fullmatch(r"peak_(hip|knee|ankle)_(flexion|extension|dorsiflexion|plantarflexion)_([rl])_deg", name)
+    m = re.fullmatch(r"peak_(hip|knee|ankle)_(flexion|extension|dorsiflexion|plantarflexion|adduction|abduction|"
+                     r"internal_rotation|external_rotation)_([rl])_deg", name)
     if m:
-        extreme = "largest" if m[2] in ("flexion", "dorsiflexion") and m[1] != "knee" else "smallest"
-        return f"peak {m[1]} {m[2]} angle, {SIDE_NAMES[m[3]]} side: the {extreme} angle over the cycle (model signs)"
-    m = re.fullmatch(r"peak_hip_(adduction|abduction|internal_rotation|external_rotation)_([rl])_deg", name)
-    if m:
-        extreme = "largest" if m[1] in ("adduction", "internal_rotation") else "smallest"
-        return (f"peak hip {m[1].replace('_', ' ')} angle, {SIDE_NAMES[m[2]]} side: the {extreme} angle over the "
-                f"cycle (model signs)")
+        positive = m[2] in ("flexion", "dorsiflexion", "adduction", "internal_rotation") and m[1] != "knee"
+        return (f"peak {m[1]} {m[2].replace('_', ' ')} angle, {SIDE_NAMES[m[3]]} side: the "
+                f"{'largest' if positive else 'smallest'} angle over the cycle (model signs)")
     m = re.fullmatch(r"peak_(hip|knee)_force_([rl])_n_per_kg", name)
     if m:
         return (f"peak resultant {m[1]} intersegmental force, {SIDE_NAMES[m[2]]} leg, per kg body mass (the total "
