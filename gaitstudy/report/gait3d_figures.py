@@ -144,6 +144,10 @@ class Job3D:
     def height(self) -> float:
         return float(self.traj.header["model"]["height_m"])
 
+    def side(self, panel_side: str | None) -> str:
+        """The side letter of a panel's side ('prosthesis', 'intact'; '' for None, the lumbar panels)."""
+        return {"prosthesis": self.prosthesis, "intact": self.intact, None: ""}[panel_side]
+
 
 @dataclass(frozen=True)
 class Made:
@@ -198,7 +202,7 @@ def heel_strike(traj: Trajectory, side: str) -> float | None:
 
 def _raw(job: Job3D, panel: Panel) -> np.ndarray | None:
     """(N,) values of ``panel`` at the job's collocation points, normalised; None without the signal."""
-    s = {"prosthesis": job.prosthesis, "intact": job.intact, None: ""}[panel.side]
+    s = job.side(panel.side)
     suffix = f"_{s}" if s else ""
     signals = job.traj.signals
     if panel.kind == "angle":
@@ -221,7 +225,7 @@ def _raw(job: Job3D, panel: Panel) -> np.ndarray | None:
 
 
 def _coordinate(job: Job3D, panel: Panel) -> str:
-    s = {"prosthesis": job.prosthesis, "intact": job.intact, None: ""}[panel.side]
+    s = job.side(panel.side)
     if panel.kind == "grf":
         return f"grf_{s}_{panel.name}"
     if panel.kind == "extra":
@@ -351,7 +355,8 @@ def comparisons(results: StudyResults, groups: dict[str, list[Job3D]]) -> tuple[
         elif code in (None, "REF"):
             reference.append(condition)
         else:
-            coded[condition] = code
+            prefix, level = ALIGNMENT.fullmatch(code).groups()
+            coded[condition] = (prefix, int(level or 0))
     ref_name = results.reference_condition
     if len(reference) > 1:
         chosen = ref_name if ref_name in reference else reference[0]
@@ -372,9 +377,8 @@ def comparisons(results: StudyResults, groups: dict[str, list[Job3D]]) -> tuple[
         notes.append("figures 16-17 not made: no successful ABLE or reference-alignment condition")
     absent = []
     for name, prefixes, description, numbers in FAMILIES:
-        members = [c for c in coded if ALIGNMENT.fullmatch(coded[c]).group(1) in prefixes]
-        members.sort(key=lambda c: (prefixes.index(ALIGNMENT.fullmatch(coded[c]).group(1)),
-                                    int(ALIGNMENT.fullmatch(coded[c]).group(2) or 0)))
+        members = sorted((c for c in coded if coded[c][0] in prefixes),
+                         key=lambda c: (prefixes.index(coded[c][0]), coded[c][1]))
         if members:
             out.append((numbers, description, reference + members))
         else:
