@@ -229,31 +229,35 @@ def random_gait(model: Gait2D, problem: GaitProblem, speed: float, seed: int) ->
     return Trajectory(np.clip(X, xlo[:, None], xhi[:, None]), U, T, speed)
 
 
-def resample(traj: Trajectory, nodes: int, speed: float, half_cycle: bool = False) -> Trajectory:
+def resample(traj: Trajectory, nodes: int, speed: float, half_cycle: bool = False,
+             forward: tuple[int, int] = (0, layout.NQ)) -> Trajectory:
     """The trajectory at ``nodes`` equally spaced points of the same interval (periodic cubic spline
-    over the gait cycle of everything but the hip x), moved to walking speed ``speed``: hip x and its
-    rate are shifted by the change of speed.  A half cycle is first unfolded to the full cycle (its
-    second half the mirrored first, eq 6.31) and the first half of the resampled cycle kept."""
+    over the gait cycle of everything but the forward coordinate), moved to walking speed ``speed``:
+    the forward coordinate and its rate (state rows ``forward``: the planar hip x and its velocity by
+    default, the model's `CollocationSpec.forward_index` and nq + it in general) are shifted by the
+    change of speed.  A half cycle (the planar model's) is first unfolded to the full cycle (its second
+    half the mirrored first, eq 6.31) and the first half of the resampled cycle kept."""
     X, U = traj.X.copy(), traj.U.copy()
+    at, rate = forward
     n = X.shape[1]
     interval = traj.T * cycle_fraction("half" if half_cycle else "full")
     if n != nodes:
         if half_cycle:
             mirror = layout.mirror_permutation(X.shape[0] > 2 * layout.NQ)
             second = X[mirror["x"]]
-            second[0] += traj.speed * interval
+            second[at] += traj.speed * interval
             X, U = np.hstack([X, second]), np.hstack([U, U[mirror["u"]]])
         cycle = X.shape[1]
         old, new = np.arange(cycle + 1) / cycle, np.arange(nodes) / (cycle // n * nodes)
-        X[0] -= traj.speed * traj.T * old[:-1]  # periodic once the forward motion is removed
+        X[at] -= traj.speed * traj.T * old[:-1]  # periodic once the forward motion is removed
 
         def spline(a):
             return periodic_cubic(old, np.hstack([a, a[:, :1]]), new, axis=1)
 
         X, U = spline(X), spline(U)
-        X[0] += traj.speed * traj.T * new
-    X[0] += (speed - traj.speed) * interval * np.arange(nodes) / nodes
-    X[layout.NQ] += speed - traj.speed
+        X[at] += traj.speed * traj.T * new
+    X[at] += (speed - traj.speed) * interval * np.arange(nodes) / nodes
+    X[rate] += speed - traj.speed
     return Trajectory(X, U, traj.T, speed)
 
 

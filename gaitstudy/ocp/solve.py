@@ -47,7 +47,8 @@ def make_guess(model: Gait2D, problem: GaitProblem, kind, seed: int = 0,
     if isinstance(kind, Solution):
         kind = Trajectory(kind.X, kind.U, kind.T, kind.speed_m_per_s)
     if isinstance(kind, Trajectory):
-        return guesses.resample(kind, problem.nodes, speed, problem.cycle == "half")
+        forward = model.collocation_spec().forward_index
+        return guesses.resample(kind, problem.nodes, speed, problem.cycle == "half", (forward, model.nq + forward))
     if kind in guesses.RANDOM_GUESSES:
         return getattr(guesses, kind)(model, problem, speed, seed)
     makers = {"standing": guesses.standing, "winter": guesses.winter, "reference": guesses.reference,

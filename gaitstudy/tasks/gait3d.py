@@ -6,9 +6,10 @@ Options: :class:`gaitstudy.tasks.options.gait3d.Gait3DOptions` (model, subject, 
 solver; their field descriptions are the reference).  The body: the job's study subject if it has one
 (mass, height; BMI = mass / height^2, and the 3D muscle factors of :func:`muscle_factors`), else
 options.subject.  Starts: a job with a guess job solves once from that job's solution (carried to
-this body by `standing3d.rescale`; a no-op within one subject) at the model's friction velocity v0, with
-IPOPT's warm-start settings; a job without one starts from the 3D reference data, or from the shipped
-solution REFERENCE_SOLUTION carried to the body (start.guess), and goes down the friction continuation
+this body by `standing3d.rescale`, a no-op within one subject, and resampled to the job's points and
+speed by `ocp.guess.resample`) at the model's friction velocity v0, with IPOPT's warm-start settings;
+a job without one starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS
+carried to the body in the same way (start.guess), and goes down the friction continuation
 (`ocp.continuation.friction_continuation`, start.friction_velocities_m_per_s below the shipped
 solution's v0, then the model's v0).  ``seed`` and ``random_start`` are unused (the starts are
 deterministic).  A failed solve (or a chain that stops at a failed step) is a JobResult with success
@@ -80,9 +81,11 @@ FACTOR_BLOCKS = dict(zip(FACTOR_NAMES, ("fiso_n", "lceopt_m", "vmax_lceopt_per_s
 #: The pelvis translations a warm start carries to another body (pelvis_tx is the walking progression,
 #: fixed by the speed and the periodicity).
 BODY_TRANSLATIONS = ("pelvis_ty", "pelvis_tz")
-#: start.guess 'reference': a 3D able-bodied solution (8 points, 1 m/s, v0 0.1 m/s; how it was made:
-#: tools/gait3d_reference/make_reference_solution.py)
-REFERENCE_SOLUTION = Path(__file__).resolve().parents[1] / "data" / "reference_gait3d.npz"
+#: The shipped 3D able-bodied solutions a job without a guess job can start from (start.guess): 8 points
+#: at v0 0.1 m/s and 20 points at v0 1e-3 m/s, both at 1 m/s on the unscaled body (how they were made:
+#: tools/gait3d_reference/make_reference_solution.py).
+REFERENCE_SOLUTIONS = {name: Path(__file__).resolve().parents[1] / "data" / file for name, file in
+                       (("reference", "reference_gait3d.npz"), ("reference_20", "reference_gait3d_20.npz"))}
 
 
 def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dict] = None,
@@ -96,12 +99,13 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
         model = model_of(opts.model.side)
         p = parameters(model, opts, subject)
         if guess is not None:
-            start, velocities = warm_start(model, guess, p, problem), ()
+            start, velocities = warm_start(model, guess, p), ()
         else:
             v0, velocities = opts.model.friction_velocity_m_per_s, opts.start.friction_velocities_m_per_s
-            if opts.start.guess == "reference":
-                shipped = load_solution(REFERENCE_SOLUTION, "start.guess: reference")
-                start = carried(model, shipped, p, problem, f"start.guess: reference ({REFERENCE_SOLUTION.name})")
+            if opts.start.guess in REFERENCE_SOLUTIONS:
+                path, what = REFERENCE_SOLUTIONS[opts.start.guess], f"start.guess: {opts.start.guess}"
+                shipped = load_solution(path, what)
+                start = carried(model, shipped, p, f"{what} ({path.name})")
                 velocities = tuple(v for v in velocities if v < _v0(shipped))
                 label = f"reference solution (v0 {_v0(shipped):g} m/s)"
             else:
@@ -176,9 +180,9 @@ def muscle_factors(model, subject: dict) -> dict[str, np.ndarray]:
     return {FACTOR_BLOCKS[name]: np.asarray(values)[which] for name, values in drawn.items()}
 
 
-def warm_start(model, path: Path, p: np.ndarray, problem):
+def warm_start(model, path: Path, p: np.ndarray):
     """The guess job's solution (a `Solution.save` file) as a start for the body p (:func:`carried`)."""
-    return carried(model, load_solution(path, "guess"), p, problem, "guess: the guess job's solution")
+    return carried(model, load_solution(path, "guess"), p, "guess: the guess job's solution")
 
 
 def load_solution(path: Path, what: str) -> Solution:
@@ -189,16 +193,14 @@ def load_solution(path: Path, what: str) -> Solution:
         raise TaskError(f"{what}: {path} is not a gait solution ({exc})") from None
 
 
-def carried(model, sol: Solution, p: np.ndarray, problem, what: str) -> Trajectory:
+def carried(model, sol: Solution, p: np.ndarray, what: str) -> Trajectory:
     """``sol`` as a start for the body p: states and controls carried by `standing3d.rescale`
-    (BODY_TRANSLATIONS); TaskError naming ``what`` if it is not a solution of this model's size, or has
-    other points or speed (the core's resampling is the planar model's)."""
+    (BODY_TRANSLATIONS), at the solution's own points and speed (the solve resamples them to the
+    problem's: `ocp.guess.resample`); TaskError naming ``what`` if it is not a solution of this model's
+    size."""
     if sol.X.shape[0] != model.nx or sol.U.shape[0] != model.nu or sol.model_p.shape != (model.np,):
         raise TaskError(f"{what} is a solution of another model (states {sol.X.shape[0]}, "
                         f"controls {sol.U.shape[0]}; gait3d: {model.nx}, {model.nu})")
-    if sol.nodes != problem.nodes or not math.isclose(sol.speed_m_per_s, problem.speed_m_per_s, rel_tol=1e-12):
-        raise TaskError(f"{what} has {sol.nodes} points at {sol.speed_m_per_s:g} m/s; a gait3d warm start "
-                        f"needs the job's {problem.nodes} points and {problem.speed_m_per_s:g} m/s")
     X, U = rescale(model, sol.X, sol.U, sol.model_p, p, translations=BODY_TRANSLATIONS)
     return Trajectory(X, U, sol.T, sol.speed_m_per_s)
 

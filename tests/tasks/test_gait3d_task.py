@@ -336,8 +336,8 @@ def test_the_shipped_solution_starts_a_warm_chain_below_its_friction_velocity():
     """start.guess 'reference': the shipped 8-point solution (v0 0.1 m/s) carried to another body, then
     only the friction steps below its v0 (none of 0.3 and 0.1 here) and the model's own (0.03 m/s)."""
     from gaitstudy.ocp.solution import Solution
-    from gaitstudy.tasks.gait3d import REFERENCE_SOLUTION, solve
-    shipped = Solution.load(REFERENCE_SOLUTION)
+    from gaitstudy.tasks.gait3d import REFERENCE_SOLUTIONS, solve
+    shipped = Solution.load(REFERENCE_SOLUTIONS["reference"])
     assert shipped.nodes == 8 and shipped.speed_m_per_s == 1.0
     options = {"model": {"friction_velocity_m_per_s": 0.03}, "problem": {"nodes": 8},
                "start": {"guess": "reference", "friction_velocities_m_per_s": [0.3, 0.1]},
@@ -349,8 +349,23 @@ def test_the_shipped_solution_starts_a_warm_chain_below_its_friction_velocity():
     assert result.outcomes["mass_kg"] == pytest.approx(SUBJECT["mass_kg"])
 
 
-def test_the_shipped_solution_refuses_other_points_or_speeds():
-    from gaitstudy.tasks.gait3d import solve
-    for problem, match in (({"nodes": 10}, "8 points"), ({"nodes": 8, "speed_m_per_s": 1.2}, "1 m/s")):
-        with pytest.raises(TaskError, match=rf"start.guess: reference \(reference_gait3d.npz\) has .*{match}"):
-            solve({"problem": problem, "start": {"guess": "reference"}, "solver": {"compile": False}}, 0, None)
+def test_a_shipped_solution_is_resampled_to_the_jobs_points_and_speed(able):
+    """Each shipped solution is a solution of the model; carried to its own body and made a guess on
+    twice its points at another speed, the even points keep every state and control (the periodic
+    spline interpolates), pelvis_tx advances at the new speed and its rate is shifted by the change."""
+    from gaitstudy.ocp.problem import GaitProblem
+    from gaitstudy.ocp.solution import Solution
+    from gaitstudy.ocp.solve import make_guess
+    from gaitstudy.tasks.gait3d import REFERENCE_SOLUTIONS, carried
+    tx = able.coordinates.index("pelvis_tx")
+    for name, path in REFERENCE_SOLUTIONS.items():
+        shipped = Solution.load(path)
+        assert shipped.success and shipped.X.shape == (able.nx, shipped.nodes), name
+        start = carried(able, shipped, shipped.model_p, name)
+        speed = shipped.speed_m_per_s + 0.2
+        guess = make_guess(able, GaitProblem(nodes=2 * shipped.nodes, speed_m_per_s=speed), start)
+        expected = shipped.X.copy()
+        expected[tx] += 0.2 * shipped.T * np.arange(shipped.nodes) / shipped.nodes
+        expected[able.nq + tx] += 0.2
+        assert np.allclose(guess.X[:, ::2], expected, rtol=0, atol=1e-12), name
+        assert np.allclose(guess.U[:, ::2], shipped.U, rtol=0, atol=1e-12), name

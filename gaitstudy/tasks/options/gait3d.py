@@ -89,16 +89,16 @@ class ProblemOptions(Section):
 class StartOptions(Section):
     """The start of a job without a guess job (``guess``): the 3D reference data
     (`ocp.guess.reference_data`: its 17 angles, pelvis height from its vertical GRF, on the unscaled
-    body), or the shipped 3D solution (gaitstudy/data/reference_gait3d.npz, carried to the body as a
-    guess job's solution); then solved with eq 4.4-4.5's v0 at each of ``friction_velocities_m_per_s``
+    body), or a shipped 3D solution (gaitstudy/data/reference_gait3d*.npz, carried to the body and
+    resampled to the problem's points and speed as a guess job's solution); then solved with eq 4.4-4.5's v0 at each of ``friction_velocities_m_per_s``
     above model.friction_velocity_m_per_s (and, from the shipped solution, below the v0 it was solved
     with) and then at it (`ocp.continuation.friction_continuation`).  A job with a guess job solves
     once, from that job's solution, at model.friction_velocity_m_per_s."""
 
-    guess: Literal["reference_data", "reference"] = Field(
-        "reference_data", description="reference_data | reference: the 3D reference data, or the able-bodied "
-                                      "solution shipped with gaitstudy (8 points at 1 m/s, v0 0.1 m/s: a problem "
-                                      "with other points or speed is refused)")
+    guess: Literal["reference_data", "reference", "reference_20"] = Field(
+        "reference_data", description="reference_data | reference | reference_20: the 3D reference data, or an "
+                                      "able-bodied solution shipped with gaitstudy at 1 m/s (reference: 8 points, "
+                                      "v0 0.1 m/s; reference_20: 20 points, v0 1e-3 m/s)")
     friction_velocities_m_per_s: tuple[FrictionVelocity, ...] = Field(
         FRICTION_VELOCITIES_M_PER_S, max_length=MAX_FRICTION_STEPS,
         description=f"decreasing friction velocities v0 (m/s, each {_RANGE}), at most {MAX_FRICTION_STEPS}; "
