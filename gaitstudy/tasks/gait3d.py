@@ -10,8 +10,12 @@ this body by `standing3d.rescale`, a no-op within one subject, and resampled to 
 speed by `ocp.guess.resample`) at the model's friction velocity v0, with IPOPT's warm-start settings;
 a job without one starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS
 carried to the body in the same way (start.guess), and goes down the friction continuation
-(`ocp.continuation.friction_continuation`, start.friction_velocities_m_per_s below the shipped
-solution's v0, then the model's v0).  ``seed`` and ``random_start`` are unused (the starts are
+(`ocp.continuation.friction_continuation`: start.friction_velocities_m_per_s above the model's v0, then
+the model's v0).  From a shipped solution the continuation is not cut at the v0 it was solved at: on
+another body the stiff contact has to be smoothed again (measured on the pilot's subject 1, 20 points:
+the 20-point solution at v0 1e-3 m/s carried to the body ended in IPOPT's restoration failure at 1e-3,
+also with IPOPT's cold barrier, while 0.01 -> 0.003 -> 1e-3 m/s from it solved in 326, 207 and 478
+iterations).  ``seed`` and ``random_start`` are unused (the starts are
 deterministic).  A failed solve (or a chain that stops at a failed step) is a JobResult with success
 False, never an exception; bad options, a subject or a guess solution the task cannot use raise
 TaskError.
@@ -106,8 +110,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                 path, what = REFERENCE_SOLUTIONS[opts.start.guess], f"start.guess: {opts.start.guess}"
                 shipped = load_solution(path, what)
                 start = carried(model, shipped, p, f"{what} ({path.name})")
-                velocities = tuple(v for v in velocities if v < _v0(shipped))
-                label = f"reference solution (v0 {_v0(shipped):g} m/s)"
+                label = f"shipped solution {path.name} (v0 {_v0(shipped):g} m/s)"
             else:
                 start = "reference_data"
             label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])

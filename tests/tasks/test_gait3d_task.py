@@ -332,20 +332,22 @@ def test_a_failed_solve_is_a_failed_result():
 
 
 # ------------------------------------------------------------------------------ the shipped solution
-def test_the_shipped_solution_starts_a_warm_chain_below_its_friction_velocity():
+def test_the_shipped_solution_starts_the_whole_friction_chain_on_another_body():
     """start.guess 'reference': the shipped 8-point solution (v0 0.1 m/s) carried to another body, then
-    only the friction steps below its v0 (none of 0.3 and 0.1 here) and the model's own (0.03 m/s)."""
+    every friction step above the model's v0 (0.1, not the v0 0.01 below it) and the model's own (0.03
+    m/s): the contact is smoothed again for the new body."""
     from gaitstudy.ocp.solution import Solution
     from gaitstudy.tasks.gait3d import REFERENCE_SOLUTIONS, solve
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference"])
     assert shipped.nodes == 8 and shipped.speed_m_per_s == 1.0
     options = {"model": {"friction_velocity_m_per_s": 0.03}, "problem": {"nodes": 8},
-               "start": {"guess": "reference", "friction_velocities_m_per_s": [0.3, 0.1]},
+               "start": {"guess": "reference", "friction_velocities_m_per_s": [0.1, 0.01]},
                "solver": {"compile": False, "tol": 1e-3}}
     result = solve(options, 0, None, subject=SUBJECT)
     assert result.success, result.status
-    assert result.attempts[0]["start"] == "reference solution (v0 0.1 m/s) -> v0 0.03 m/s"
-    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.03]
+    assert result.attempts[0]["start"] == ("shipped solution reference_gait3d.npz (v0 0.1 m/s) -> v0 0.1 m/s "
+                                           "-> v0 0.03 m/s")
+    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.1, 0.03]
     assert result.outcomes["mass_kg"] == pytest.approx(SUBJECT["mass_kg"])
 
 
