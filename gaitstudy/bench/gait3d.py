@@ -3,18 +3,22 @@
 Cases (full cycle, 1 m/s as section 4.2.3 and studies/alignment_3d.yaml; tracking + 150 effort + 0.5
 trunk + 10 shoulder + 1e-3 regularisation, eq 4.14; IPOPT tol 1e-4; one process, BLAS threads pinned
 to 1):
-  per iteration              ITERATIONS iterations of the cold start below, with the point blocks
-                             compiled and in CasADi's virtual machine: where an iteration's time goes
-  reference data, v0 0.1     a cold start from the reference data with the friction smoothed
-                             (eq 4.4-4.5's v0 = 0.1 m/s in p), on NODES_3D points
-  friction continuation      from that solution down to the model's v0 = 1e-4 m/s
-                             (ocp.continuation.FRICTION_VELOCITIES), one row per step
-Each row: status, iterations, solve s, s per iteration, objective, and the split of the solve time
-into function evaluations (objective, gradient, constraints, Jacobian, Hessian) and IPOPT's own
-(linear algebra and bookkeeping), as ``bench gait``.  The point blocks are compiled except in the
-virtual-machine row (the 3D Jacobian and Hessian in column blocks:
-ocp.point_blocks.MAX_COMPILED_INSTRUCTIONS); with a cold cache the first row's setup includes their
-compile (about 7 min).
+  per iteration              ITERATIONS iterations of a cold start from the reference data (eq 4.4-4.5's
+                             v0 = 0.1 m/s in p) on PROFILE_NODES points, with the point blocks compiled
+                             and in CasADi's virtual machine: where an iteration's time goes
+  ABLE                       the able-bodied gait on NODES points from the shipped 20-point solution
+                             (start.guess reference_20, v0 = 1e-3 m/s) resampled, down the friction steps
+                             ABLE_FRICTION_STEPS to its v0 with the warm-start settings, one row per step:
+                             the alignment studies' first job as far as v0 = 1e-3 m/s (the 60-point study
+                             goes on to 1e-4 m/s)
+  TTA/REF, TTA/INR2          the right transtibial prosthesis warm from ABLE, then 10 deg internal
+                             rotation of the socket warm from TTA/REF (a misalignment job)
+Each row: status, iterations, solve s, s per iteration, setup s (NLP build, with a cold cache the
+compile of the model's point blocks, about 7 min for each of ABLE and TTA), objective, and the split of
+the solve time into function evaluations (objective, gradient, constraints, Jacobian, Hessian) and
+IPOPT's own (linear algebra and bookkeeping), as ``bench gait``.  The point blocks are compiled except
+in the virtual-machine row (the 3D Jacobian and Hessian in column blocks:
+ocp.point_blocks.MAX_COMPILED_INSTRUCTIONS).
 """
 
 from __future__ import annotations
@@ -23,15 +27,23 @@ import time
 from dataclasses import replace
 
 from ..ocp.continuation import FRICTION_VELOCITIES, friction_continuation
+from ..ocp.guess import Trajectory
 from ..ocp.nlp_store import built_nlp
 from ..ocp.problem import GaitProblem, SolverSettings
+from ..ocp.solution import Solution
 from ..ocp.solve import solve_gait
+from ..tasks.options.standing3d import AlignmentOptions
 from .gait import split
 
-NODES_3D = 20
+NODES = 60
+PROFILE_NODES = 20
 SPEED = 1.0
 ITERATIONS = 100
 WEIGHTS = {"tracking": 1.0, "effort": 150.0, "trunk": 0.5, "shoulder": 10.0, "regularisation": 1e-3}
+#: The ABLE rows' friction velocities above the shipped solution's v0 (m/s; studies/alignment_3d.yaml's).
+ABLE_FRICTION_STEPS = (0.01, 0.003)
+#: The TTA/INR2 row's alignment (Table III: 10 deg internal rotation).
+INR2 = {"rotation_deg": 10.0}
 
 
 def _row(case: str, sol, setup_s: float = 0.0) -> dict:
@@ -40,39 +52,57 @@ def _row(case: str, sol, setup_s: float = 0.0) -> dict:
             "objective": sol.objective, **split(sol.stats, sol.wall_time_s)}
 
 
-def run(nodes: int = NODES_3D) -> list[dict]:
-    """The rows of the module docstring."""
-    from ..model.osim.gait3d import Gait3D
-
-    start = time.perf_counter()
-    model = Gait3D()
-    model_s = time.perf_counter() - start
-    problem = GaitProblem(nodes=nodes, weights=WEIGHTS, speed_m_per_s=SPEED,
-                          solver=replace(SolverSettings(), tol=1e-4))
-    cold_p = model.with_friction_velocity(FRICTION_VELOCITIES[0])
-    rows = []
-    for compiled in (True, False):
-        capped = replace(problem, solver=replace(problem.solver, compile=compiled, max_iter=ITERATIONS))
-        start = time.perf_counter()
-        built_nlp(model, capped)
-        setup_s = time.perf_counter() - start
-        sol = solve_gait(model, capped, guess="reference_data", p=cold_p)
-        rows.append(_row(f"per iteration, {'compiled' if compiled else 'virtual machine'}, {nodes} points", sol,
-                         setup_s))
+def _built(model, problem: GaitProblem) -> float:
+    """Build (or load) the NLP of (model, problem); the seconds it took."""
     start = time.perf_counter()
     built_nlp(model, problem)
-    setup_s = model_s + time.perf_counter() - start
-    first = solve_gait(model, problem, guess="reference_data", p=cold_p)
-    rows.append(_row(f"reference data, v0 {FRICTION_VELOCITIES[0]:g} m/s, {nodes} points", first, setup_s))
-    if not first.success:
+    return time.perf_counter() - start
+
+
+def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> tuple[float, list]:
+    """Setup s and the solves from ``guess`` (a Solution or Trajectory) at each of ``velocities`` and
+    then at the body and v0 of p, with the warm-start settings (ocp.continuation.friction_continuation)."""
+    setup_s = _built(model, problem)
+    return setup_s, friction_continuation(model, problem, guess, p=p, velocities=velocities)
+
+
+def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
+    """The rows of the module docstring."""
+    from ..tasks.gait3d import REFERENCE_SOLUTIONS
+    from ..tasks.standing3d import model_of
+
+    able = model_of(None)
+    profile = GaitProblem(nodes=profile_nodes, weights=WEIGHTS, speed_m_per_s=SPEED,
+                          solver=replace(SolverSettings(), tol=1e-4))
+    rows = []
+    for compiled in (True, False):
+        capped = replace(profile, solver=replace(profile.solver, compile=compiled, max_iter=ITERATIONS))
+        setup_s = _built(able, capped)
+        sol = solve_gait(able, capped, guess="reference_data", p=able.with_friction_velocity(FRICTION_VELOCITIES[0]))
+        rows.append(_row(f"per iteration, {'compiled' if compiled else 'virtual machine'}, {profile_nodes} points",
+                         sol, setup_s))
+    problem = replace(profile, nodes=nodes)
+    shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
+    start = Trajectory(shipped.X, shipped.U, shipped.T, shipped.speed_m_per_s)  # no v0 to cut the steps at
+    setup_s, chain = _warm(able, problem, start, shipped.model_p, ABLE_FRICTION_STEPS)
+    for k, sol in enumerate(chain):
+        rows.append(_row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {_v0(able, sol):g} m/s",
+                         sol, setup_s if k == 0 else 0.0))
+    able_sol = chain[-1]
+    if not able_sol.success:
         return rows
-    chain = friction_continuation(model, problem, first, velocities=FRICTION_VELOCITIES[1:])
-    for sol in chain:
-        v0 = float(sol.model_p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
-        rows.append(_row(f"friction continuation, v0 {v0:g} m/s", sol))
-    total = [first, *chain]
-    rows.append({"case": "total", "status": chain[-1].status, "iterations": sum(s.iterations for s in total),
-                 "solve s": sum(s.wall_time_s for s in total),
-                 "s per iteration": sum(s.wall_time_s for s in total) / max(sum(s.iterations for s in total), 1),
-                 "objective": chain[-1].objective})
+    tta = model_of("r")
+    ref_p = tta.with_friction_velocity(_v0(able, able_sol))
+    setup_s, (ref,) = _warm(tta, problem, able_sol, ref_p)
+    rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE", ref, setup_s))
+    if ref.success:
+        values = tta.param_layout.unpack(ref_p.copy())
+        values.update(AlignmentOptions(**INR2).blocks())
+        setup_s, (inr2,) = _warm(tta, problem, ref, tta.pack(values))
+        rows.append(_row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s))
     return rows
+
+
+def _v0(model, sol: Solution) -> float:
+    """Eq 4.4-4.5's friction velocity v0 (m/s) in a solution's p."""
+    return float(sol.model_p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
