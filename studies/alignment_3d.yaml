@@ -19,16 +19,18 @@
 # abduction/adduction ABD1/ABD2, ADD1/ADD2 (+-5/10 deg), flexion/extension FLE1/FLE2, EXT1/EXT2
 # (+-5/10 deg) and lateral/medial translation LTR1/LTR2, MTR1/MTR2 (+-5/20 mm).  Signs: the field
 # descriptions of gaitstudy.tasks.options.standing3d.AlignmentOptions (+ = flexion, abduction (valgus),
-# internal rotation, anterior, lateral).  Starts (section 4.2.3): ABLE cold from the 3D reference data
-# through the friction continuation (v0 0.1 -> 0.03 -> 0.01 -> 0.003 -> 1e-3 -> 5e-4 -> 3e-4 -> 2e-4 ->
-# 1.5e-4 -> 1e-4 m/s; the text starts from standing, which the 3D collocation core does not offer),
-# TTA/REF warm from the subject's ABLE, every misalignment warm from the subject's TTA/REF, all at the
-# model's v0 = 1e-4 m/s.
+# internal rotation, anterior, lateral).  Starts (section 4.2.3): ABLE from the shipped 20-point
+# able-bodied solution at v0 = 1e-3 m/s (start.guess reference_20, gaitstudy/data/README.md) carried to
+# the subject's body and resampled to 60 points, then down the friction continuation (v0 0.01 -> 0.003 ->
+# 1e-3 -> 5e-4 -> 3e-4 -> 2e-4 -> 1.5e-4 -> 1e-4 m/s: the contact smoothed again for the new body, as in
+# the pilot; the text starts from standing; a cold chain from the 3D reference data did not converge for
+# one of the pilot's subjects), TTA/REF warm from the subject's ABLE, every misalignment warm from the
+# subject's TTA/REF, all at the model's v0 = 1e-4 m/s.
 # The friction steps are finer below 1e-3 than the core's default (ocp.continuation.FRICTION_VELOCITIES):
 # at 20 points (studies/alignment_3d_pilot.yaml, subject 0) the default's 3e-4 -> 1e-4 step ended in a
 # restoration failure, while 5e-4, 3e-4, 2e-4, 1.5e-4, 1e-4 from the 1e-3 solution all solved (704, 800,
 # 1956, 1756 and 2876 iterations, 52 min).  A failed job is solved again at IPOPT tol 1e-6 (the pilot's
-# TTA/ADD2: restoration failure at 1e-4, solved at 1e-6).
+# TTA/ADD2: restoration failure at 1e-4, solved at 1e-6), and then with IPOPT's adaptive barrier.
 # 20 subjects x 18 conditions = 360 jobs.
 #
 # Analysis (section 4.2.3, Table IV): repeated-measures ANOVA per outcome over the 18 conditions, post-hoc
@@ -64,6 +66,8 @@ factors:
   - name: model
     levels:
       - name: ABLE
+        options: {start: {guess: reference_20,
+                          friction_velocities_m_per_s: [0.01, 0.003, 0.001, 5.0e-4, 3.0e-4, 2.0e-4, 1.5e-4]}}
       - name: TTA
         options: {model: {prosthesis: right}}
         guess: ABLE
@@ -90,6 +94,7 @@ factors:
 reference: TTA/REF
 retry:
   - {solver: {tol: 1.0e-6}}
+  - {solver: {mu_strategy: adaptive}}
 analysis:
   outcomes: [peak_hip_flexion_r_deg, peak_hip_extension_r_deg, peak_hip_adduction_r_deg, peak_hip_abduction_r_deg,
              peak_hip_internal_rotation_r_deg, peak_hip_external_rotation_r_deg, peak_hip_force_l_n_per_kg,
