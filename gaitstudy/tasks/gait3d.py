@@ -5,9 +5,12 @@ collocation core (`gaitstudy.ocp.solve.solve_gait`).
 Options: :class:`gaitstudy.tasks.options.gait3d.Gait3DOptions` (model, subject, problem, start,
 solver; their field descriptions are the reference).  The body: the job's study subject if it has one
 (mass, height; BMI = mass / height^2, and the 3D muscle factors of :func:`muscle_factors`), else
-options.subject.  Starts: a job with a guess job solves once from that job's solution (carried to
-this body by `standing3d.rescale`, a no-op within one subject, and resampled to the job's points and
-speed by `ocp.guess.resample`) at the model's friction velocity v0, with IPOPT's warm-start settings;
+options.subject.  Starts: a job with a guess job solves from that job's solution (carried to this
+body by `standing3d.rescale`, a no-op within one subject, and resampled to the job's points and speed
+by `ocp.guess.resample`) at each of start.warm_friction_velocities_m_per_s above the model's friction
+velocity v0 (none by default) and then at v0, with IPOPT's warm-start settings (measured on the pilot's
+subject 0, 20 points: TTA/REF from its ABLE at v0 1e-3 ended in restoration failures, on both retries
+too; via 0.01 -> 0.003 -> 1e-3 m/s it solved in 552, 235 and 527 iterations);
 a job without one starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS
 carried to the body in the same way (start.guess), and goes down the friction continuation
 (`ocp.continuation.friction_continuation`: start.friction_velocities_m_per_s above the model's v0, then
@@ -102,10 +105,11 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
     try:
         model = model_of(opts.model.side)
         p = parameters(model, opts, subject)
+        v0 = opts.model.friction_velocity_m_per_s
         if guess is not None:
-            start, velocities = warm_start(model, guess, p), ()
+            start, velocities = warm_start(model, guess, p), opts.start.warm_friction_velocities_m_per_s
         else:
-            v0, velocities = opts.model.friction_velocity_m_per_s, opts.start.friction_velocities_m_per_s
+            velocities = opts.start.friction_velocities_m_per_s
             if opts.start.guess in REFERENCE_SOLUTIONS:
                 path, what = REFERENCE_SOLUTIONS[opts.start.guess], f"start.guess: {opts.start.guess}"
                 shipped = load_solution(path, what)
@@ -113,7 +117,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                 label = f"shipped solution {path.name} (v0 {_v0(shipped):g} m/s)"
             else:
                 start = "reference_data"
-            label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])
+        label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])
         chain = friction_continuation(model, problem, start, p=p, velocities=velocities)
         sol = chain[-1]
         found = outcomes(model, sol, problem) if sol.success else {}

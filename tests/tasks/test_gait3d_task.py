@@ -351,6 +351,22 @@ def test_the_shipped_solution_starts_the_whole_friction_chain_on_another_body():
     assert result.outcomes["mass_kg"] == pytest.approx(SUBJECT["mass_kg"])
 
 
+def test_a_warm_start_smooths_the_contact_again_when_asked():
+    """start.warm_friction_velocities_m_per_s: a job with a guess job (here the shipped 8-point file as
+    the guess job's trajectory) solves at each step above the model's v0 (0.1, not 0.01), then at v0
+    (0.03 m/s); without them it solves once, at v0."""
+    from gaitstudy.tasks.gait3d import REFERENCE_SOLUTIONS, solve
+    options = {"model": {"friction_velocity_m_per_s": 0.03}, "problem": {"nodes": 8},
+               "start": {"warm_friction_velocities_m_per_s": [0.1, 0.01]}, "solver": {"compile": False, "tol": 1e-3}}
+    result = solve(options, 0, REFERENCE_SOLUTIONS["reference"], subject=SUBJECT)
+    assert result.success, result.status
+    assert result.attempts[0]["start"] == "solution of the guess job -> v0 0.1 m/s -> v0 0.03 m/s"
+    assert [step["friction_velocity_m_per_s"] for step in result.attempts[0]["chain"]] == [0.1, 0.03]
+    options["start"] = {}
+    once = solve(options, 0, REFERENCE_SOLUTIONS["reference"], subject=SUBJECT)
+    assert [step["friction_velocity_m_per_s"] for step in once.attempts[0]["chain"]] == [0.03]
+
+
 def test_a_shipped_solution_is_resampled_to_the_jobs_points_and_speed(able):
     """Each shipped solution is a solution of the model; carried to its own body and made a guess on
     twice its points at another speed, the even points keep every state and control (the periodic

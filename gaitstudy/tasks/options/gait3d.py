@@ -90,10 +90,11 @@ class StartOptions(Section):
     """The start of a job without a guess job (``guess``): the 3D reference data
     (`ocp.guess.reference_data`: its 17 angles, pelvis height from its vertical GRF, on the unscaled
     body), or a shipped 3D solution (gaitstudy/data/reference_gait3d*.npz, carried to the body and
-    resampled to the problem's points and speed as a guess job's solution); then solved with eq 4.4-4.5's v0 at each of ``friction_velocities_m_per_s``
-    above model.friction_velocity_m_per_s (and, from the shipped solution, below the v0 it was solved
-    with) and then at it (`ocp.continuation.friction_continuation`).  A job with a guess job solves
-    once, from that job's solution, at model.friction_velocity_m_per_s."""
+    resampled to the problem's points and speed as a guess job's solution); then solved with eq
+    4.4-4.5's v0 at each of ``friction_velocities_m_per_s`` above model.friction_velocity_m_per_s and
+    then at it (`ocp.continuation.friction_continuation`).  A job with a guess job solves from that
+    job's solution at each of ``warm_friction_velocities_m_per_s`` above the model's v0 (none by
+    default) and then at model.friction_velocity_m_per_s."""
 
     guess: Literal["reference_data", "reference", "reference_20"] = Field(
         "reference_data", description="reference_data | reference | reference_20: the 3D reference data, or an "
@@ -105,7 +106,13 @@ class StartOptions(Section):
                     "those not above the model's are skipped; [] solves at the model's v0 directly (which "
                     "ended in IPOPT's restoration from the reference data at 20 points)")
 
-    @field_validator("friction_velocities_m_per_s")
+    warm_friction_velocities_m_per_s: tuple[FrictionVelocity, ...] = Field(
+        (), max_length=MAX_FRICTION_STEPS,
+        description=f"decreasing friction velocities v0 (m/s, each {_RANGE}), at most {MAX_FRICTION_STEPS}, for "
+                    "a job with a guess job: the contact smoothed again before the model's v0 (those not above it "
+                    "are skipped); [] (the default) solves at the model's v0 directly")
+
+    @field_validator("friction_velocities_m_per_s", "warm_friction_velocities_m_per_s")
     @classmethod
     def _decreasing(cls, value):
         if any(b >= a for a, b in zip(value, value[1:])):
