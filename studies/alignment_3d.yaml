@@ -24,8 +24,10 @@
 # the subject's body and resampled to 60 points, then down the friction continuation (v0 0.01 -> 0.003 ->
 # 1e-3 -> 5e-4 -> 3e-4 -> 2e-4 -> 1.5e-4 -> 1e-4 m/s: the contact smoothed again for the new body, as in
 # the pilot; the text starts from standing; a cold chain from the 3D reference data did not converge for
-# one of the pilot's subjects), TTA/REF warm from the subject's ABLE, every misalignment warm from the
-# subject's TTA/REF, all at the model's v0 = 1e-4 m/s.
+# one of the pilot's subjects), TTA/REF warm from the subject's ABLE down the same steps from 0.01 m/s
+# (start.warm_friction_velocities_m_per_s: in the pilot one subject's REF from its ABLE ended in
+# restoration at v0 1e-3 and solved via 0.01 and 0.003), every misalignment warm from the subject's
+# TTA/REF, all at the model's v0 = 1e-4 m/s.
 # The friction steps are finer below 1e-3 than the core's default (ocp.continuation.FRICTION_VELOCITIES):
 # at 20 points (studies/alignment_3d_pilot.yaml, subject 0) the default's 3e-4 -> 1e-4 step ended in a
 # restoration failure, while 5e-4, 3e-4, 2e-4, 1.5e-4, 1e-4 from the 1e-3 solution all solved (704, 800,
@@ -75,6 +77,7 @@ factors:
     within: {model: [TTA]}
     levels:
       - name: REF
+        options: {start: {warm_friction_velocities_m_per_s: [0.01, 0.003, 0.001, 5.0e-4, 3.0e-4, 2.0e-4, 1.5e-4]}}
       - {name: INR1, options: {model: {alignment: {rotation_deg: 5}}}, guess: REF}
       - {name: INR2, options: {model: {alignment: {rotation_deg: 10}}}, guess: REF}
       - {name: EXR1, options: {model: {alignment: {rotation_deg: -5}}}, guess: REF}
