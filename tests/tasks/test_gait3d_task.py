@@ -290,12 +290,11 @@ def test_the_saved_trajectory_is_a_warm_start(solved):
     sol = Solution.load(path)
     model = model_of("r")
     opts = parse(Gait3DOptions, SOLVE_OPTIONS)
-    problem = opts.gait_problem()
-    same = warm_start(model, path, parameters(model, opts), problem)
+    same = warm_start(model, path, parameters(model, opts))
     np.testing.assert_array_equal(same.X, sol.X)
     np.testing.assert_array_equal(same.U, sol.U)
     p = parameters(model, opts, {**SUBJECT, "height_m": 1.1 * MODEL_HEIGHT_M})
-    other = warm_start(model, path, p, problem)
+    other = warm_start(model, path, p)
     for name in BODY_TRANSLATIONS:
         i = model.coordinates.index(name)
         np.testing.assert_allclose(other.X[[i, model.nq + i]], sol.X[[i, model.nq + i]] * 1.1, rtol=1e-3)
@@ -303,8 +302,9 @@ def test_the_saved_trajectory_is_a_warm_start(solved):
     np.testing.assert_array_equal(other.X[tx], sol.X[tx])  # the progression is the speed's
     lceopt = [model.param_layout.unpack(q)["lceopt_m"] for q in (sol.model_p, p)]
     np.testing.assert_allclose(other.X[model.S], sol.X[model.S] * (lceopt[1] / lceopt[0])[:, None], rtol=1e-12)
-    with pytest.raises(TaskError, match="8 points"):
-        warm_start(model, path, p, parse(Gait3DOptions, {"problem": {"nodes": 10}}).gait_problem())
+    planar = Path(__file__).resolve().parents[2] / "gaitstudy" / "data" / "reference_gait.npz"
+    with pytest.raises(TaskError, match="guess: .*reference_gait.npz is not a gait solution"):
+        warm_start(model, planar, p)
 
 
 def test_the_saved_trajectory_keeps_the_joint_loads_of_the_outcomes(solved):
