@@ -90,13 +90,17 @@ def _get(doc, path: tuple):
 
 def _set(doc, path: tuple, value, defaults) -> None:
     """Set ``path`` in ``doc`` to ``value``; a missing list (a tuple field) is copied from ``defaults``, so
-    its other positions keep their defaults; other missing containers are created empty."""
+    its other positions keep their defaults; other missing containers are created empty; the position
+    just past a list's end (element 0 of an empty default) appends."""
     for i, key in enumerate(path[:-1]):
         known = _get(defaults, (key,))
         if isinstance(doc, dict) and doc.get(key) is None:
             doc[key] = copy.deepcopy(known) if isinstance(known, list) else [] if isinstance(path[i + 1], int) else {}
         doc, defaults = doc[key], known
-    doc[path[-1]] = value
+    if isinstance(doc, list) and path[-1] == len(doc):
+        doc.append(value)
+    else:
+        doc[path[-1]] = value
 
 
 def _required(task: str) -> dict:
