@@ -4,24 +4,24 @@
 # 1e-4, to try the chains and the report before the full study (the friction steps are the full study's;
 # those not above 1e-3 are skipped).  2 subjects x 18 conditions = 36 jobs.
 #
-# NOT RUN WHOLE.  Run through dask (2026-12-24, 2 workers on this 2-core machine, compiled point blocks,
-# shared with other work) and stopped after 15 of 36 jobs: subject 0's ABLE and REF solved, and 10 of
-# the 12 misalignments run (EXT1 and FLE2 ended in restoration failures, on the tol 1e-6 retry too);
-# subject 1's ABLE failed (its v0 0.01 step ran into 3000 iterations, on the retry too), so its jobs
-# fall back to cold starts.
-# Earlier measurements on subject 0 (2026-12-24, one job at a time, the other core busy; IPOPT tol 1e-4,
-# about 0.35 s per iteration at 20 points in CasADi's virtual machine):
-#   ABLE      cold, friction steps 0.1 -> 0.03 -> 0.01 -> 0.003 -> 1e-3 m/s: 758, 52, 103, 304, 358
-#             iterations (279, 16, 34, 105, 123 s), 574 s in all, objective 0.504.  Continued to the
-#             model's 1e-4, the 3e-4 step took 945 iterations (332 s) and the 1e-4 step ended in IPOPT's
-#             restoration failure, hence v0 = 1e-3 here.
-#   TTA/REF   warm from ABLE: 2214 iterations, 761 s, objective 0.370 (the prosthesis changes the gait).
-#   TTA/FLE2  warm from REF: 1464 iterations, 592 s, objective 0.467.
-#   TTA/ADD2  warm from REF: restoration failure after 146 iterations (80 s), also with IPOPT's cold
-#             barrier start (mu_init 0.1, bound_push = bound_frac = 0.01: 899 iterations); at tol 1e-6 it
-#             solved (973 iterations, 322 s, objective 0.353), hence the retry below.  (FLE2 at tol 1e-6
-#             did not converge in 3000 iterations, so tol 1e-6 is the retry and not the default.)
-# So a job takes about 5-13 min here and the pilot about 6 h on one core (3 h with --jobs 2).
+# Starts: ABLE from the shipped 20-point solution (start.guess reference_20, v0 1e-3 m/s) carried to the
+# subject's body, the contact smoothed again (v0 0.01 -> 0.003 -> 1e-3 m/s); TTA/REF warm from ABLE,
+# smoothed again in the same way;
+# every misalignment warm from TTA/REF.  A failed job is solved again at tol 1e-6, then with IPOPT's
+# adaptive barrier.
+#
+# NOT RUN WHOLE.  Run through dask on 2026-12-24 from 05:48 (scheduler and 2 workers on this 2-core
+# machine, compiled point blocks; a benchmark shared the cores until 06:52) and stopped at 07:36, after 23 jobs:
+#   subject 1: all 18 jobs solved (15 021 iterations, 1.8 h summed; EXR2 on its first retry);
+#   subject 0: ABLE solved on the adaptive-barrier retry (its v0 0.01 step ran into 3000 iterations at
+#   tol 1e-4 and 1e-6), TTA/REF failed (restoration failures on all three attempts), so its
+#   misalignments fell back to cold starts from the reference data (INR1, INR2 and EXR1 solved so,
+#   1348-2145 iterations, before the stop).  Since then TTA/REF smooths the contact again from ABLE (the level's
+#   start.warm_friction_velocities_m_per_s; subject 0's REF solved that way in 552 + 235 + 527
+#   iterations), which changes the ids of every TTA job: the same command re-runs all but the two ABLE
+#   jobs.
+# Subject 1's jobs took 2-15 min (110-880 s), 1.8 h summed; the pilot needs about 4 h on one core, 2 h
+# with 2 workers.
 name: alignment_3d_pilot
 description: pilot of alignment_3d, 2 virtual subjects x 18 conditions on 20 collocation points
 task: gait3d
@@ -39,6 +39,7 @@ factors:
   - name: model
     levels:
       - name: ABLE
+        options: {start: {guess: reference_20, friction_velocities_m_per_s: [0.01, 0.003]}}
       - name: TTA
         options: {model: {prosthesis: right}}
         guess: ABLE
@@ -46,6 +47,7 @@ factors:
     within: {model: [TTA]}
     levels:
       - name: REF
+        options: {start: {warm_friction_velocities_m_per_s: [0.01, 0.003]}}
       - {name: INR1, options: {model: {alignment: {rotation_deg: 5}}}, guess: REF}
       - {name: INR2, options: {model: {alignment: {rotation_deg: 10}}}, guess: REF}
       - {name: EXR1, options: {model: {alignment: {rotation_deg: -5}}}, guess: REF}
@@ -65,6 +67,7 @@ factors:
 reference: TTA/REF
 retry:
   - {solver: {tol: 1.0e-6}}
+  - {solver: {mu_strategy: adaptive}}
 analysis:
   outcomes: [peak_hip_flexion_r_deg, peak_hip_extension_r_deg, peak_hip_adduction_r_deg, peak_hip_abduction_r_deg,
              peak_hip_internal_rotation_r_deg, peak_hip_external_rotation_r_deg, peak_hip_force_l_n_per_kg,
