@@ -8,11 +8,12 @@ to 1):
                              and in CasADi's virtual machine: where an iteration's time goes
   ABLE                       the able-bodied gait on NODES points from the shipped 20-point solution
                              (start.guess reference_20, v0 = 1e-3 m/s) resampled, down the friction steps
-                             ABLE_FRICTION_STEPS to its v0 with the warm-start settings, one row per step:
+                             FRICTION_STEPS to its v0 with the warm-start settings, one row per step:
                              the alignment studies' first job as far as v0 = 1e-3 m/s (the 60-point study
                              goes on to 1e-4 m/s)
-  TTA/REF, TTA/INR2          the right transtibial prosthesis warm from ABLE, then 10 deg internal
-                             rotation of the socket warm from TTA/REF (a misalignment job)
+  TTA/REF, TTA/INR2          the right transtibial prosthesis warm from ABLE down the same friction
+                             steps, one row per step, then 10 deg internal rotation of the socket warm
+                             from TTA/REF at v0 (a misalignment job)
 Each row: status, iterations, solve s, s per iteration, setup s (NLP build, with a cold cache the
 compile of the model's point blocks, about 7 min for each of ABLE and TTA), objective, and the split of
 the solve time into function evaluations (objective, gradient, constraints, Jacobian, Hessian) and
@@ -40,8 +41,9 @@ PROFILE_NODES = 20
 SPEED = 1.0
 ITERATIONS = 100
 WEIGHTS = {"tracking": 1.0, "effort": 150.0, "trunk": 0.5, "shoulder": 10.0, "regularisation": 1e-3}
-#: The ABLE rows' friction velocities above the shipped solution's v0 (m/s; studies/alignment_3d.yaml's).
-ABLE_FRICTION_STEPS = (0.01, 0.003)
+#: The ABLE and TTA/REF rows' friction velocities above the shipped solution's v0 (m/s; the alignment
+#: studies' start.friction_velocities_m_per_s and start.warm_friction_velocities_m_per_s).
+FRICTION_STEPS = (0.01, 0.003)
 #: The TTA/INR2 row's alignment (Table III: 10 deg internal rotation).
 INR2 = {"rotation_deg": 10.0}
 
@@ -83,8 +85,7 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
                          sol, setup_s))
     problem = replace(profile, nodes=nodes)
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
-    start = Trajectory(shipped.X, shipped.U, shipped.T, shipped.speed_m_per_s)  # no v0 to cut the steps at
-    setup_s, chain = _warm(able, problem, start, shipped.model_p, ABLE_FRICTION_STEPS)
+    setup_s, chain = _warm(able, problem, _trajectory(shipped), shipped.model_p, FRICTION_STEPS)
     for k, sol in enumerate(chain):
         rows.append(_row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {_v0(able, sol):g} m/s",
                          sol, setup_s if k == 0 else 0.0))
@@ -93,8 +94,11 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
         return rows
     tta = model_of("r")
     ref_p = tta.with_friction_velocity(_v0(able, able_sol))
-    setup_s, (ref,) = _warm(tta, problem, able_sol, ref_p)
-    rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE", ref, setup_s))
+    setup_s, chain = _warm(tta, problem, _trajectory(able_sol), ref_p, FRICTION_STEPS)
+    for k, sol in enumerate(chain):
+        rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {_v0(tta, sol):g} m/s", sol,
+                         setup_s if k == 0 else 0.0))
+    ref = chain[-1]
     if ref.success:
         values = tta.param_layout.unpack(ref_p.copy())
         values.update(AlignmentOptions(**INR2).blocks())
@@ -106,3 +110,9 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
 def _v0(model, sol: Solution) -> float:
     """Eq 4.4-4.5's friction velocity v0 (m/s) in a solution's p."""
     return float(sol.model_p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
+
+
+def _trajectory(sol: Solution) -> Trajectory:
+    """A solution as a plain trajectory, which carries no v0 at which to cut the friction steps (as the
+    gait3d task's carried starts)."""
+    return Trajectory(sol.X, sol.U, sol.T, sol.speed_m_per_s)
