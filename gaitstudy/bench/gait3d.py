@@ -70,7 +70,7 @@ def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> tuple[float, 
 
 def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
     """The rows of the module docstring."""
-    from ..tasks.gait3d import REFERENCE_SOLUTIONS
+    from ..tasks.gait3d import REFERENCE_SOLUTIONS, friction_velocity
     from ..tasks.standing3d import model_of
 
     able = model_of(None)
@@ -85,18 +85,20 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
                          sol, setup_s))
     problem = replace(profile, nodes=nodes)
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
-    setup_s, chain = _warm(able, problem, _trajectory(shipped), shipped.model_p, FRICTION_STEPS)
+    # plain trajectories, as the gait3d task's carried starts: friction_continuation cuts a Solution's steps at its v0
+    setup_s, chain = _warm(able, problem, Trajectory.of(shipped), shipped.model_p, FRICTION_STEPS)
     for k, sol in enumerate(chain):
-        rows.append(_row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {_v0(able, sol):g} m/s",
+        rows.append(_row(f"ABLE, {nodes} points, from the shipped 20-point solution, "
+                         f"v0 {friction_velocity(sol):g} m/s",
                          sol, setup_s if k == 0 else 0.0))
     able_sol = chain[-1]
     if not able_sol.success:
         return rows
     tta = model_of("r")
-    ref_p = tta.with_friction_velocity(_v0(able, able_sol))
-    setup_s, chain = _warm(tta, problem, _trajectory(able_sol), ref_p, FRICTION_STEPS)
+    ref_p = tta.with_friction_velocity(friction_velocity(able_sol))
+    setup_s, chain = _warm(tta, problem, Trajectory.of(able_sol), ref_p, FRICTION_STEPS)
     for k, sol in enumerate(chain):
-        rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {_v0(tta, sol):g} m/s", sol,
+        rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {friction_velocity(sol):g} m/s", sol,
                          setup_s if k == 0 else 0.0))
     ref = chain[-1]
     if ref.success:
@@ -106,13 +108,3 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
         rows.append(_row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s))
     return rows
 
-
-def _v0(model, sol: Solution) -> float:
-    """Eq 4.4-4.5's friction velocity v0 (m/s) in a solution's p."""
-    return float(sol.model_p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
-
-
-def _trajectory(sol: Solution) -> Trajectory:
-    """A solution as a plain trajectory, which carries no v0 at which to cut the friction steps (as the
-    gait3d task's carried starts)."""
-    return Trajectory(sol.X, sol.U, sol.T, sol.speed_m_per_s)

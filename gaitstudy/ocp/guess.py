@@ -51,6 +51,11 @@ class Trajectory:
     T: float
     speed: float
 
+    @classmethod
+    def of(cls, sol) -> "Trajectory":
+        """A solution's states, controls, duration and speed (an `ocp.solution.Solution`)."""
+        return cls(sol.X, sol.U, sol.T, sol.speed_m_per_s)
+
 
 def _duration(problem: GaitProblem) -> float:
     """The problem's fixed duration, or Winter's mean cycle duration when it is free (s)."""

@@ -45,7 +45,7 @@ def make_guess(model: Gait2D, problem: GaitProblem, kind, seed: int = 0,
     nodes), at ``speed`` (m/s, default problem.speed_m_per_s)."""
     speed = problem.speed_m_per_s if speed is None else speed
     if isinstance(kind, Solution):
-        kind = Trajectory(kind.X, kind.U, kind.T, kind.speed_m_per_s)
+        kind = Trajectory.of(kind)
     if isinstance(kind, Trajectory):
         forward = model.collocation_spec().forward_index
         return guesses.resample(kind, problem.nodes, speed, problem.cycle == "half", (forward, model.nq + forward))

@@ -10,18 +10,17 @@ body by `standing3d.rescale`, a no-op within one subject, and resampled to the j
 by `ocp.guess.resample`) at each of start.warm_friction_velocities_m_per_s above the model's friction
 velocity v0 (none by default) and then at v0, with IPOPT's warm-start settings (measured on the pilot's
 subject 0, 20 points: TTA/REF from its ABLE at v0 1e-3 ended in restoration failures, on both retries
-too; via 0.01 -> 0.003 -> 1e-3 m/s it solved in 552, 235 and 527 iterations);
-a job without one starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS
-carried to the body in the same way (start.guess), and goes down the friction continuation
+too; via 0.01 -> 0.003 -> 1e-3 m/s it solved in 552, 235 and 527 iterations).  A job without one
+starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS carried to the
+body in the same way (start.guess), and goes down the friction continuation
 (`ocp.continuation.friction_continuation`: start.friction_velocities_m_per_s above the model's v0, then
 the model's v0).  From a shipped solution the continuation is not cut at the v0 it was solved at: on
 another body the stiff contact has to be smoothed again (measured on the pilot's subject 1, 20 points:
 the 20-point solution at v0 1e-3 m/s carried to the body ended in IPOPT's restoration failure at 1e-3,
 also with IPOPT's cold barrier, while 0.01 -> 0.003 -> 1e-3 m/s from it solved in 326, 207 and 478
-iterations).  ``seed`` and ``random_start`` are unused (the starts are
-deterministic).  A failed solve (or a chain that stops at a failed step) is a JobResult with success
-False, never an exception; bad options, a subject or a guess solution the task cannot use raise
-TaskError.
+iterations).  ``seed`` and ``random_start`` are unused (the starts are deterministic).  A failed solve
+(or a chain that stops at a failed step) is a JobResult with success False, never an exception; bad
+options, a subject or a guess solution the task cannot use raise TaskError.
 
 IPOPT's tol defaults to 1e-4 here (the planar gait's 1e-8 is out of reach in time): measured at 20
 points (0.35 s an iteration in the VM then; studies/alignment_3d_pilot.yaml has the figures), the warm
@@ -114,7 +113,7 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                 path, what = REFERENCE_SOLUTIONS[opts.start.guess], f"start.guess: {opts.start.guess}"
                 shipped = load_solution(path, what)
                 start = carried(model, shipped, p, f"{what} ({path.name})")
-                label = f"shipped solution {path.name} (v0 {_v0(shipped):g} m/s)"
+                label = f"shipped solution {path.name} (v0 {friction_velocity(shipped):g} m/s)"
             else:
                 start = "reference_data"
         label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])
@@ -139,12 +138,12 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
 
 def _attempt(label: str, chain: list) -> dict:
     """The start and its chain of solves (friction velocity, status, iterations, time, objective)."""
-    return {"start": label, "chain": [{"friction_velocity_m_per_s": _v0(s), "status": s.status,
+    return {"start": label, "chain": [{"friction_velocity_m_per_s": friction_velocity(s), "status": s.status,
                                        "iterations": s.iterations, "wall_time_s": s.wall_time_s,
                                        "objective": s.objective} for s in chain]}
 
 
-def _v0(sol) -> float:
+def friction_velocity(sol) -> float:
     """Eq 4.4-4.5's v0 (m/s) in a solution's p."""
     return float(sol.model_p[sol.model["parameter_names"].index("friction_velocity_m_per_s")])
 
