@@ -36,14 +36,15 @@
 # 20 subjects x 18 conditions = 360 jobs.
 #
 # Analysis (section 4.2.3, Table IV): repeated-measures ANOVA per outcome over the 18 conditions, post-hoc
-# paired t-tests of every condition against TTA/REF, Bonferroni over the family.  The family is nine of
-# the text's ten variables, with the prosthesis on the right and the intact leg the left: the peak
+# paired t-tests of every condition against TTA/REF, Bonferroni over the family.  The family is the
+# text's ten variables, with the prosthesis on the right and the intact leg the left: the peak
 # positive and negative hip angle in the three planes on the prosthesis side (hypothesis 1), the peak
 # resultant hip and knee force of the intact leg (hypothesis 2; our intersegmental loads include the
 # muscles' forces, so they are not the JointReaction contact loads of Table IV) and the peak knee
-# abduction moment of the prosthesis side (hypothesis 3, N m/(kg m); x 100 is Table IV's unit).  The
-# tenth, the metabolic cost (hypothesis 4), is not available for the 3D model.  Bonferroni over nine at
-# alpha 0.05 tests each at p < 0.0056 (the text: p = 0.005 for ten).
+# abduction moment of the prosthesis side (hypothesis 3, N m/(kg m); x 100 is Table IV's unit) and the
+# metabolic cost of transport (hypothesis 4, J/kg/m, basal rate excluded as in the text; the text does not
+# name its model, this is Umberger's, OpenSim's probe, with the fibre types of gaitstudy/model/osim/
+# fibre_types.py).  Bonferroni over ten at alpha 0.05 tests each at p < 0.005, the text's threshold.
 #
 # Cost (not run whole): at 20 points an IPOPT iteration takes 0.24 s with the point blocks compiled (0.38 s
 # in CasADi's virtual machine; 100 iterations from the reference data, one core, 2026-12-24: Hessian
@@ -101,6 +102,6 @@ retry:
 analysis:
   outcomes: [peak_hip_flexion_r_deg, peak_hip_extension_r_deg, peak_hip_adduction_r_deg, peak_hip_abduction_r_deg,
              peak_hip_internal_rotation_r_deg, peak_hip_external_rotation_r_deg, peak_hip_force_l_n_per_kg,
-             peak_knee_force_l_n_per_kg, peak_knee_abduction_moment_r_nm_per_kg_m]
+             peak_knee_force_l_n_per_kg, peak_knee_abduction_moment_r_nm_per_kg_m, cost_of_transport_umberger_j_per_kg_m]
   alpha: 0.05
   correction: bonferroni

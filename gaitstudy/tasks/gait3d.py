@@ -48,9 +48,15 @@ flexion, adduction and internal rotation positive; taken at the collocation poin
                                         reference (eq 4.14b's 17 angles; deg)
   activation_mean, activation_peak, activation_mean_square  mean, max and mean square of the
                                         activations of the muscles the model has (80 with a prosthesis)
+  metabolic_rate_<m>_w_per_kg, cost_of_transport_<m>_j_per_kg_m  mean metabolic rate over the cycle
+                                        (W/kg) and eq 5.1's cost of transport (J/kg/m), basal rate
+                                        excluded, for each muscle model m of appendix A (Table IV's
+                                        model is not named in the text; the alignment studies analyse
+                                        umberger, OpenSim's probe; fibre types: `model.osim.fibre_types`).
+                                        An outcome only: the 3D collocation spec refuses the metabolic
+                                        objective
   duration_s, speed_m_per_s, stride_length_m (= speed x duration), mass_kg, height_m
-Not available: the metabolic cost of Table IV (the 3D collocation spec refuses the metabolic term and
-no metabolic model has the 3D muscles' parameters).  The trajectory file is `Solution.save`'s.
+The trajectory file is `Solution.save`'s.
 """
 
 from __future__ import annotations
@@ -63,6 +69,8 @@ from typing import Mapping, Optional
 import casadi as ca
 import numpy as np
 
+from .. import metabolics
+from ..model.osim.fibre_types import metabolic_properties
 from ..model.osim.reference_gait3d import shipped_reference
 from ..ocp.continuation import friction_continuation
 from ..ocp.guess import Trajectory
@@ -230,6 +238,7 @@ def outcomes(model, sol, problem) -> dict:
     out.update(grf_peaks(signals["grf_bw"]))
     out.update(tracking_rms(angles, dict(zip(ref.angle_names, ref.angles_mean_rad))))
     out.update(activation_summary(signals["activations"], present))
+    out.update(metabolic_costs(model, sol, signals, np.asarray(Uc)))
     return out
 
 
@@ -281,6 +290,26 @@ def tracking_rms(angles: Mapping[str, np.ndarray], reference: Mapping[str, np.nd
     ``reference`` (name -> values at the same points, rad)."""
     return {f"tracking_rms_{name}_deg": float(np.degrees(np.sqrt(np.mean((np.asarray(angles[name]) - ref) ** 2))))
             for name, ref in reference.items()}
+
+
+def metabolic_costs(model, sol, signals: Mapping[str, np.ndarray], controls: np.ndarray) -> dict:
+    """metabolic_rate_<model>_w_per_kg and cost_of_transport_<model>_j_per_kg_m (eq 5.1: the mean rate
+    over the cycle / speed; basal rate excluded, as chapter IV's Table IV) for each muscle model of
+    appendix A (metabolics.MUSCLE_MODELS), from the stimulations ``controls`` (rows: the 92 muscles
+    first), activations, fibre lengths and velocities, contractile forces and force-length factors at
+    the collocation points, by the rectangle rule of step sol.step_s; muscle properties and fibre types
+    of `model.osim.fibre_types`, the muscles a prosthesis removes left out."""
+    props, present = metabolic_properties(model, sol.model_p)
+    rows = {"a": signals["activations"], "lce": signals["lce_m"], "vce": signals["vce_m_per_s"],
+            "fce": signals["ce_forces"], "fl": signals["force_length"], "u": controls[:model.nm]}
+    sample = metabolics.MuscleSample(**{k: np.asarray(v, dtype=float)[present].T for k, v in rows.items()})
+    out = {}
+    for name in metabolics.MUSCLE_MODELS:
+        summary = metabolics.summarize(metabolics.energy_rate(name, sample, props), sol.model["mass_kg"],
+                                       names=props.names, dt=sol.step_s, speed=sol.speed_m_per_s, groups={})
+        out[f"metabolic_rate_{name}_w_per_kg"] = summary.total
+        out[f"cost_of_transport_{name}_j_per_kg_m"] = summary.cost_of_transport
+    return out
 
 
 def activation_summary(activations: np.ndarray, present: np.ndarray) -> dict:

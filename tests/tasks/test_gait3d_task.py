@@ -112,7 +112,8 @@ def test_the_alignment_study_is_table_iii_for_20_subjects(tmp_path):
         assert len(subjects) == 1  # one body in every condition
     assert by[0, "TTA/ADD2"].spec["options"]["model"] == {"prosthesis": "right", "alignment": {"abduction_deg": -10}}
     assert by[0, "ABLE"].spec["subject"]["seed"] == 4 and by[0, "ABLE"].spec["subject"]["muscle_sd"] == 0.05
-    assert plan.study.analysis.correction == "bonferroni" and len(plan.study.analysis.outcomes) == 9
+    assert plan.study.analysis.correction == "bonferroni" and len(plan.study.analysis.outcomes) == 10
+    assert plan.study.analysis.outcomes[-1] == "cost_of_transport_umberger_j_per_kg_m"
 
 
 def test_validate_accepts_a_gait3d_study_with_and_without_subjects(tmp_path):
@@ -244,6 +245,40 @@ def test_tracking_rms_activations_and_cycle_against_hand_values():
     assert cycle_outcomes(1.2, 1.0, 70.0, 1.75)["stride_length_m"] == pytest.approx(1.2)
 
 
+def test_metabolic_costs_are_the_models_of_appendix_a_on_the_muscles_present():
+    """Per-muscle signals differ (a swapped row or axis would show) and the muscles a prosthesis removes
+    carry absurd values that must not count; the expected cost is metabolics.original summed by hand."""
+    from types import SimpleNamespace
+
+    from gaitstudy import metabolics
+    from gaitstudy.model.osim.fibre_types import metabolic_properties
+    from gaitstudy.tasks.gait3d import metabolic_costs
+    from gaitstudy.tasks.standing3d import model_of
+    tta = model_of("r")
+    props, present = metabolic_properties(tta, tta.p0)
+    rng = np.random.default_rng(7)
+    n = 6
+    lceopt = np.asarray(tta.param_layout.unpack(tta.p0)["lceopt_m"]).reshape(-1, 1)
+    signals = {"activations": rng.uniform(0.05, 0.6, (tta.nm, n)), "lce_m": lceopt * rng.uniform(0.8, 1.2, (tta.nm, n)),
+               "vce_m_per_s": lceopt * rng.uniform(-2, 2, (tta.nm, n)), "ce_forces": rng.uniform(10, 500, (tta.nm, n)),
+               "force_length": rng.uniform(0.5, 1.0, (tta.nm, n))}
+    controls = np.vstack([rng.uniform(0.0, 0.8, (tta.nm, n)), np.zeros((tta.nu - tta.nm, n))])
+    removed = np.setdiff1d(np.arange(tta.nm), present)
+    for rows in (*signals.values(), controls):
+        rows[removed] = 1e6
+    sol = SimpleNamespace(model_p=tta.p0, model={"mass_kg": 70.0}, step_s=0.2, speed_m_per_s=1.25)
+    out = metabolic_costs(tta, sol, signals, controls)
+    sample = metabolics.MuscleSample(u=controls[present].T, a=signals["activations"][present].T,
+                                     lce=signals["lce_m"][present].T, vce=signals["vce_m_per_s"][present].T,
+                                     fce=signals["ce_forces"][present].T, fl=signals["force_length"][present].T)
+    assert set(out) == {f"{kind}_{m}_{unit}" for m in metabolics.MUSCLE_MODELS
+                        for kind, unit in (("metabolic_rate", "w_per_kg"), ("cost_of_transport", "j_per_kg_m"))}
+    for m in metabolics.MUSCLE_MODELS:
+        rate = metabolics.original.energy_rate(m, sample, props).sum(axis=1).mean() / 70.0
+        assert out[f"metabolic_rate_{m}_w_per_kg"] == pytest.approx(rate, rel=1e-12)
+        assert out[f"cost_of_transport_{m}_j_per_kg_m"] == pytest.approx(rate / 1.25, rel=1e-12)
+
+
 # ------------------------------------------------------------------------------ one real solve
 SOLVE_OPTIONS = {"model": {"prosthesis": "right", "friction_velocity_m_per_s": 0.3}, "problem": {"nodes": 8},
                  "start": {"friction_velocities_m_per_s": []}, "solver": {"compile": False}}
@@ -279,6 +314,9 @@ def test_a_tiny_cold_solve_gives_a_gait_and_its_outcomes(solved):
     assert len([k for k in out if k.startswith("tracking_rms_")]) == 17
     assert all(out[k] < 20.0 for k in out if k.startswith("tracking_rms_"))
     assert 0 < out["activation_mean"] < out["activation_peak"] <= 1.0
+    for m in ("umberger", "bhargava", "houdijk", "lichtwark", "minetti", "margaria"):
+        assert 0.5 < out[f"cost_of_transport_{m}_j_per_kg_m"] < 50.0
+        assert out[f"cost_of_transport_{m}_j_per_kg_m"] == pytest.approx(out[f"metabolic_rate_{m}_w_per_kg"])
     assert all(math.isfinite(v) for v in out.values())
 
 

@@ -159,6 +159,7 @@ class Gait3D:
         "lce_m": "contractile element lengths (92, m)",
         "vce_m_per_s": "CE lengthening velocities (92, m/s)",
         "force_length": "force-length factors f(l_CE) (92)",
+        "ce_forces": "contractile forces a f(l) g(v) F_iso, without damping (92, N; as Gait2D's ce_forces)",
         "com": "whole-body centre of mass in ground (3, m)",
     }
     # Joint loads (joint_loads.py): the total intersegmental load the parent side exerts on the
@@ -404,6 +405,7 @@ class Gait3D:
             "joint_moments": tau_mus + tau_arm + t_pas, "muscle_moments": tau_mus, "passive_moments": t_pas,
             "muscle_forces": st.f_see_n, "muscle_lengths_m": l_m, "activations": a,
             "lce_m": st.l_ce_m, "vce_m_per_s": st.v_ce_m_per_s, "force_length": st.force_length,
+            "ce_forces": P["fiso_n"] * a * st.force_length * st.force_velocity,
             "com": lam * com_ref / self.model_mass_kg,
         }
         out.update(self._joint_load_outputs(q_ref, v_ref, a_ref, external, g_ref, mu, lam))

@@ -142,7 +142,8 @@ def test_friction_velocity_comes_from_p(able, v0):
 
 
 def test_muscle_rows_and_moments(able):
-    """Eq 4.6 / 4.7 rows against pennated_muscle with the file's parameters, tau_mus = R^T F_SEE."""
+    """Eq 4.6 / 4.7 rows against pennated_muscle with the file's parameters, tau_mus = R^T F_SEE; the
+    contractile force output is F_CE without its damping term (what the metabolic models take)."""
     rng = np.random.default_rng(4)
     x, xdot, u = state(able, rng), rng.normal(0, 0.1, able.nx), rng.uniform(0, 1, able.nu)
     f = able.residual(x, xdot, u)
@@ -156,8 +157,12 @@ def test_muscle_rows_and_moments(able):
     np.testing.assert_allclose(f[able.A], np.asarray(pm.activation_residual(xdot[able.A], a, u[:able.nm], mp)).ravel(),
                                rtol=1e-10, atol=1e-9)
     out = able.evaluate(x, xdot, u)
-    fsee = np.asarray(pm.muscle_state(a, s, sdot, lm, mp).f_see_n).ravel()
+    st = pm.muscle_state(a, s, sdot, lm, mp)
+    fsee = np.asarray(st.f_see_n).ravel()
     np.testing.assert_allclose(out["muscle_forces"], fsee, rtol=1e-10)
+    damping = mp.damping_fiso_s_per_lceopt * mp.fiso_n * np.asarray(st.v_ce_m_per_s).ravel() / mp.lceopt_m
+    np.testing.assert_allclose(out["ce_forces"], np.asarray(st.f_ce_n).ravel() - damping, rtol=1e-10, atol=1e-9)
+    assert np.all(out["ce_forces"] >= 0) and np.any(damping != 0)
     np.testing.assert_allclose(out["muscle_moments"], np.asarray(arms).T @ fsee, rtol=1e-9, atol=1e-9)
     pelvis = [able.coordinates.index(c) for c in mod.PELVIS_COORDINATES]
     assert np.all(out["muscle_moments"][pelvis] == 0.0)
