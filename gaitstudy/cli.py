@@ -6,6 +6,7 @@ Exit codes: 0 success, 1 a solve or benchmark failed, 2 bad input.
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import sys
@@ -168,7 +169,8 @@ def stand(height: Optional[float] = typer.Option(None, help="body height (m); pl
 @app.command()
 def bench(names: list[str] = typer.Argument(None, help="benchmarks to run (default: all)"),
           out: Path = typer.Option(Path("results/bench"), help="folder for the JSON figures")):
-    """Run named benchmarks, print their figures and write them as JSON."""
+    """Run named benchmarks, print their figures and write them as JSON.  A benchmark that yields its
+    rows (the long 3D one) has each row printed and written as it finishes, so a stopped run keeps them."""
     from .bench import BENCHMARKS
 
     names = names or list(BENCHMARKS)
@@ -177,17 +179,31 @@ def bench(names: list[str] = typer.Argument(None, help="benchmarks to run (defau
         _fail(f"unknown benchmark(s) {unknown}; choose from {sorted(BENCHMARKS)}")
     out.mkdir(parents=True, exist_ok=True)
     for name in names:
-        rows = BENCHMARKS[name]()
-        (out / f"{name}.json").write_text(json.dumps({"version": __version__, "rows": rows}, indent=1))
+        produced, rows = BENCHMARKS[name](), []
+        for row in produced:
+            rows.append(row)
+            if inspect.isgenerator(produced):
+                _write_bench(out / f"{name}.json", rows)
+                typer.echo(f"[bench {name}] " + ", ".join(f"{k} {_cell(v)}" for k, v in row.items()), err=True)
+        _write_bench(out / f"{name}.json", rows)
         typer.echo(f"\n== bench {name} (gaitstudy {__version__})")
         _print_table(rows)
 
 
+def _write_bench(path: Path, rows: list[dict]) -> None:
+    """The rows as JSON, replacing ``path`` whole (written aside, then renamed)."""
+    part = path.with_name(path.name + ".part")
+    part.write_text(json.dumps({"version": __version__, "rows": rows}, indent=1))
+    part.replace(path)
+
+
+def _cell(value) -> str:
+    return "" if value is None else f"{value:.2f}" if isinstance(value, float) else str(value)
+
+
 def _print_table(rows: list[dict]) -> None:
     keys = list(dict.fromkeys(k for r in rows for k in r))
-    def cell(value):
-        return "" if value is None else f"{value:.2f}" if isinstance(value, float) else str(value)
-    cells = [[cell(r.get(k)) for k in keys] for r in rows]
+    cells = [[_cell(r.get(k)) for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     typer.echo("  ".join(k.ljust(w) for k, w in zip(keys, widths)))
     for c in cells:

@@ -26,6 +26,25 @@ def test_unknown_benchmark_exits_2():
     assert "unknown benchmark" in result.output
 
 
+def test_a_benchmark_that_yields_keeps_its_rows_when_it_stops(tmp_path, monkeypatch):
+    """A long benchmark (bench gait3d) yields its rows: each is printed and written as it finishes, so a
+    run that fails or is stopped later keeps the figures measured so far."""
+    import json
+
+    from gaitstudy import bench
+
+    def long_bench():
+        yield {"case": "first", "solve s": 1.5}
+        raise RuntimeError("stopped in the second case")
+
+    monkeypatch.setitem(bench.BENCHMARKS, "long", long_bench)
+    result = runner.invoke(app, ["bench", "long", "--out", str(tmp_path)])
+    assert result.exit_code != 0 and isinstance(result.exception, RuntimeError)
+    assert "[bench long] case first, solve s 1.50" in result.output
+    assert json.loads((tmp_path / "long.json").read_text())["rows"] == [{"case": "first", "solve s": 1.5}]
+    assert [p.name for p in tmp_path.iterdir()] == ["long.json"]
+
+
 def test_soleus_table_command(tmp_path):
     result = runner.invoke(app, ["soleus-table", "--csv", str(tmp_path / "soleus.csv")])
     assert result.exit_code == 0, result.output

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from typing import Iterator
 
 from ..ocp.continuation import FRICTION_VELOCITIES, friction_continuation
 from ..ocp.guess import Trajectory
@@ -68,43 +69,41 @@ def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> tuple[float, 
     return setup_s, friction_continuation(model, problem, guess, p=p, velocities=velocities)
 
 
-def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> list[dict]:
-    """The rows of the module docstring."""
+def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> Iterator[dict]:
+    """The rows of the module docstring, each yielded as it is measured (the whole run takes more than
+    an hour at 60 points)."""
     from ..tasks.gait3d import REFERENCE_SOLUTIONS, friction_velocity
     from ..tasks.standing3d import model_of
 
     able = model_of(None)
     profile = GaitProblem(nodes=profile_nodes, weights=WEIGHTS, speed_m_per_s=SPEED,
                           solver=replace(SolverSettings(), tol=1e-4))
-    rows = []
     for compiled in (True, False):
         capped = replace(profile, solver=replace(profile.solver, compile=compiled, max_iter=ITERATIONS))
         setup_s = _built(able, capped)
         sol = solve_gait(able, capped, guess="reference_data", p=able.with_friction_velocity(FRICTION_VELOCITIES[0]))
-        rows.append(_row(f"per iteration, {'compiled' if compiled else 'virtual machine'}, {profile_nodes} points",
-                         sol, setup_s))
+        yield _row(f"per iteration, {'compiled' if compiled else 'virtual machine'}, {profile_nodes} points",
+                   sol, setup_s)
     problem = replace(profile, nodes=nodes)
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
     # plain trajectories, as the gait3d task's carried starts: friction_continuation cuts a Solution's steps at its v0
     setup_s, chain = _warm(able, problem, Trajectory.of(shipped), shipped.model_p, FRICTION_STEPS)
     for k, sol in enumerate(chain):
-        rows.append(_row(f"ABLE, {nodes} points, from the shipped 20-point solution, "
-                         f"v0 {friction_velocity(sol):g} m/s",
-                         sol, setup_s if k == 0 else 0.0))
+        yield _row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {friction_velocity(sol):g} m/s",
+                   sol, setup_s if k == 0 else 0.0)
     able_sol = chain[-1]
     if not able_sol.success:
-        return rows
+        return
     tta = model_of("r")
     ref_p = tta.with_friction_velocity(friction_velocity(able_sol))
     setup_s, chain = _warm(tta, problem, Trajectory.of(able_sol), ref_p, FRICTION_STEPS)
     for k, sol in enumerate(chain):
-        rows.append(_row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {friction_velocity(sol):g} m/s", sol,
-                         setup_s if k == 0 else 0.0))
+        yield _row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {friction_velocity(sol):g} m/s", sol,
+                   setup_s if k == 0 else 0.0)
     ref = chain[-1]
     if ref.success:
         values = tta.param_layout.unpack(ref_p.copy())
         values.update(AlignmentOptions(**INR2).blocks())
         setup_s, (inr2,) = _warm(tta, problem, ref, tta.pack(values))
-        rows.append(_row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s))
-    return rows
+        yield _row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s)
 
