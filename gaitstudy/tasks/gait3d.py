@@ -11,8 +11,9 @@ by `ocp.guess.resample`) at each of start.warm_friction_velocities_m_per_s above
 velocity v0 (none by default) and then at v0, with IPOPT's warm-start settings (measured on the pilot's
 subject 0, 20 points: TTA/REF from its ABLE at v0 1e-3 ended in restoration failures, on both retries
 too; via 0.01 -> 0.003 -> 1e-3 m/s it solved in 552, 235 and 527 iterations).  A job without one
-starts from the 3D reference data, or from a shipped solution of REFERENCE_SOLUTIONS carried to the
-body in the same way (start.guess), and goes down the friction continuation
+starts from the 3D reference data, from the body's standing posture (`standing_start`, section 4.2.3's
+start of ABLE), or from a shipped solution of REFERENCE_SOLUTIONS carried to the body in the same way
+(start.guess), and goes down the friction continuation
 (`ocp.continuation.friction_continuation`: start.friction_velocities_m_per_s above the model's v0, then
 the model's v0).  From a shipped solution the continuation is not cut at the v0 it was solved at: on
 another body the stiff contact has to be smoothed again (measured on the pilot's subject 1, 20 points:
@@ -122,6 +123,8 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                 shipped = load_solution(path, what)
                 start = carried(model, shipped, p, f"{what} ({path.name})")
                 label = f"shipped solution {path.name} (v0 {friction_velocity(shipped):g} m/s)"
+            elif opts.start.guess == "standing":
+                start, label = standing_start(model, p, problem), "standing posture"
             else:
                 start = "reference_data"
         label = " -> ".join([label] + [f"v0 {v:g} m/s" for v in velocities if v > v0] + [f"v0 {v0:g} m/s"])
@@ -142,6 +145,25 @@ def solve(options: dict, seed: int, guess: Optional[Path], subject: Optional[dic
                 "nodes": problem.nodes, "scheme": problem.scheme, "model": "gait3d",
                 "prosthesis_side": model.prosthesis_side},
         save=sol.save)
+
+
+def standing_start(model, p: np.ndarray, problem) -> Trajectory:
+    """Section 4.2.3's start of ABLE: the body's static standing posture (`model.osim.standing`) at every
+    point, moving forward at the problem's speed over the 3D reference's cycle duration (or the
+    problem's), lowered at each point until the vertical ground reaction is 1 BW, activations and
+    stimulations 0.05, fibres isometric (`model.osim.gait_guess.gait_guess`).  RuntimeError (a failed
+    job) when standing does not solve."""
+    from ..model.osim.gait_guess import gait_guess
+    from ..model.osim.standing import solve_standing
+
+    standing = solve_standing(model, p)
+    if not standing.success:
+        raise RuntimeError(f"the standing posture of the start did not solve: {standing.status}")
+    T = shipped_reference().duration_s if problem.duration_s is None else problem.duration_s
+    angles = {name: np.full(problem.nodes, standing.x[i]) for i, name in enumerate(model.coordinates)
+              if name not in ("pelvis_tx", "pelvis_ty")}
+    X, U = gait_guess(model, p, angles, T, problem.speed_m_per_s)
+    return Trajectory(X, U, T, problem.speed_m_per_s)
 
 
 def _attempt(label: str, chain: list) -> dict:

@@ -362,6 +362,23 @@ def test_the_saved_trajectory_keeps_the_joint_loads_of_the_outcomes(solved):
                                        signals[f"{joint}_force_per_kg_{s}"].ravel(), rtol=1e-9)
 
 
+def test_the_standing_start_is_the_standing_posture_moving_forward_on_1_bw(able):
+    from gaitstudy.model.osim.standing import solve_standing
+    from gaitstudy.ocp.problem import GaitProblem
+    from gaitstudy.tasks.gait3d import standing_start
+    start = standing_start(able, able.p0, GaitProblem(nodes=6, speed_m_per_s=1.2))
+    standing = solve_standing(able, able.p0)
+    tx, ty = able.coordinates.index("pelvis_tx"), able.coordinates.index("pelvis_ty")
+    held = [i for i in range(able.nq) if i not in (tx, ty)]
+    np.testing.assert_allclose(start.X[held], np.repeat(standing.x[held, None], 6, axis=1), atol=1e-12)
+    np.testing.assert_allclose(np.diff(start.X[tx]), 1.2 * start.T / 6)
+    assert start.speed == 1.2 and 0.9 < start.T < 1.5
+    for k in range(6):
+        grf = able.evaluate(start.X[:, k], np.zeros(able.nx), start.U[:, k])["grf_bw"]
+        assert grf[1] + grf[4] == pytest.approx(1.0, abs=1e-4)
+    assert np.all(start.U[:able.nm] == 0.05)
+
+
 def test_a_failed_solve_is_a_failed_result():
     from gaitstudy.tasks.gait3d import solve
     result = solve({**SOLVE_OPTIONS, "solver": {"compile": False, "max_iter": 2}}, 0, None)

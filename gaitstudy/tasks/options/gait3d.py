@@ -89,17 +89,19 @@ class ProblemOptions(Section):
 class StartOptions(Section):
     """The start of a job without a guess job (``guess``): the 3D reference data
     (`ocp.guess.reference_data`: its 17 angles, pelvis height from its vertical GRF, on the unscaled
-    body), or a shipped 3D solution (gaitstudy/data/reference_gait3d*.npz, carried to the body and
+    body), the body's standing posture at every point (`tasks.gait3d.standing_start`), or a shipped 3D
+    solution (gaitstudy/data/reference_gait3d*.npz, carried to the body and
     resampled to the problem's points and speed as a guess job's solution); then solved with eq
     4.4-4.5's v0 at each of ``friction_velocities_m_per_s`` above model.friction_velocity_m_per_s and
     then at it (`ocp.continuation.friction_continuation`).  A job with a guess job solves from that
     job's solution at each of ``warm_friction_velocities_m_per_s`` above the model's v0 (none by
     default) and then at model.friction_velocity_m_per_s."""
 
-    guess: Literal["reference_data", "reference", "reference_20"] = Field(
-        "reference_data", description="reference_data | reference | reference_20: the 3D reference data, or an "
-                                      "able-bodied solution shipped with gaitstudy at 1 m/s (reference: 8 points, "
-                                      "v0 0.1 m/s; reference_20: 20 points, v0 1e-3 m/s)")
+    guess: Literal["reference_data", "standing", "reference", "reference_20"] = Field(
+        "reference_data", description="reference_data | standing | reference | reference_20: the 3D reference "
+                                      "data, the body's static standing posture at every point (section 4.2.3), "
+                                      "or an able-bodied solution shipped with gaitstudy at 1 m/s (reference: 8 "
+                                      "points, v0 0.1 m/s; reference_20: 20 points, v0 1e-3 m/s)")
     friction_velocities_m_per_s: tuple[FrictionVelocity, ...] = Field(
         FRICTION_VELOCITIES_M_PER_S, max_length=MAX_FRICTION_STEPS,
         description=f"decreasing friction velocities v0 (m/s, each {_RANGE}), at most {MAX_FRICTION_STEPS}; "
