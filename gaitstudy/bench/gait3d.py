@@ -15,7 +15,8 @@ to 1):
                              steps, one row per step, then 10 deg internal rotation of the socket warm
                              from TTA/REF at v0 (a misalignment job)
 Each row: status, iterations, solve s, s per iteration, setup s (NLP build, with a cold cache the
-compile of the model's point blocks, about 7 min for each of ABLE and TTA), objective, and the split of
+compile of the model's point blocks, about 7 min for each of ABLE and TTA), objective, the process's
+peak memory so far (the issue's goal: one 3D job within 4 GB), and the split of
 the solve time into function evaluations (objective, gradient, constraints, Jacobian, Hessian) and
 IPOPT's own (linear algebra and bookkeeping), as ``bench gait``.  The point blocks are compiled except
 in the virtual-machine row (the 3D Jacobian and Hessian in column blocks:
@@ -24,6 +25,7 @@ ocp.point_blocks.MAX_COMPILED_INSTRUCTIONS).
 
 from __future__ import annotations
 
+import resource
 import time
 from dataclasses import replace
 from typing import Iterator
@@ -52,7 +54,13 @@ INR2 = {"rotation_deg": 10.0}
 def _row(case: str, sol, setup_s: float = 0.0) -> dict:
     return {"case": case, "status": sol.status, "iterations": sol.iterations, "solve s": sol.wall_time_s,
             "s per iteration": sol.wall_time_s / max(sol.iterations, 1), "setup s": setup_s,
-            "objective": sol.objective, **split(sol.stats, sol.wall_time_s)}
+            "objective": sol.objective, "peak memory GB": peak_memory_gb(), **split(sol.stats, sol.wall_time_s)}
+
+
+def peak_memory_gb() -> float:
+    """The process's peak resident memory so far (GB; getrusage's ru_maxrss, kB on Linux): after a row,
+    what the benchmark's largest job up to it needed."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
 
 
 def _built(model, problem: GaitProblem) -> float:
