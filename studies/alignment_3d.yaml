@@ -78,19 +78,19 @@ factors:
     within: {model: [TTA]}
     levels:
       - name: REF
-        options: {start: {warm_friction_velocities_m_per_s: [0.01, 0.003, 0.001, 5.0e-4, 3.0e-4, 2.0e-4, 1.5e-4]}}
+        options: {start: &resmooth {warm_friction_velocities_m_per_s: [0.01, 0.003, 0.001, 5.0e-4, 3.0e-4, 2.0e-4, 1.5e-4]}}
       - {name: INR1, options: {model: {alignment: {rotation_deg: 5}}}, guess: REF}
       - {name: INR2, options: {model: {alignment: {rotation_deg: 10}}}, guess: REF}
       - {name: EXR1, options: {model: {alignment: {rotation_deg: -5}}}, guess: REF}
       - {name: EXR2, options: {model: {alignment: {rotation_deg: -10}}}, guess: REF}
       - {name: ABD1, options: {model: {alignment: {abduction_deg: 5}}}, guess: REF}
-      - {name: ABD2, options: {model: {alignment: {abduction_deg: 10}}}, guess: REF}
+      - {name: ABD2, options: {model: {alignment: {abduction_deg: 10}}, start: *resmooth}, guess: REF}
       - {name: ADD1, options: {model: {alignment: {abduction_deg: -5}}}, guess: REF}
-      - {name: ADD2, options: {model: {alignment: {abduction_deg: -10}}}, guess: REF}
+      - {name: ADD2, options: {model: {alignment: {abduction_deg: -10}}, start: *resmooth}, guess: REF}
       - {name: FLE1, options: {model: {alignment: {flexion_deg: 5}}}, guess: REF}
-      - {name: FLE2, options: {model: {alignment: {flexion_deg: 10}}}, guess: REF}
+      - {name: FLE2, options: {model: {alignment: {flexion_deg: 10}}, start: *resmooth}, guess: REF}
       - {name: EXT1, options: {model: {alignment: {flexion_deg: -5}}}, guess: REF}
-      - {name: EXT2, options: {model: {alignment: {flexion_deg: -10}}}, guess: REF}
+      - {name: EXT2, options: {model: {alignment: {flexion_deg: -10}}, start: *resmooth}, guess: REF}
       - {name: LTR1, options: {model: {alignment: {lateral_mm: 5}}}, guess: REF}
       - {name: LTR2, options: {model: {alignment: {lateral_mm: 20}}}, guess: REF}
       - {name: MTR1, options: {model: {alignment: {lateral_mm: -5}}}, guess: REF}

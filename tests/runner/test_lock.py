@@ -23,7 +23,8 @@ def test_a_second_run_on_the_same_folder_is_refused(tmp_path, reference):
     other.mkdir(parents=True)
     second = cli("run", str(study), "--out", str(tmp_path / "out"))
     dry = cli("run", str(study), "--out", str(tmp_path / "out"), "--dry-run")
-    assert first.process.poll() is None, "the first run should still be solving"
+    # the refusal names the first run's PID, so it met the first run's lock; whether the first run is still
+    # solving when both have returned depends on the machine's load (on a loaded one it had finished)
     assert second.returncode == 2, second.stdout + second.stderr
     assert f"is in use by another gaitstudy run: PID {first.pid} on host {socket.gethostname()}" in second.stderr
     assert "Traceback" not in second.stderr

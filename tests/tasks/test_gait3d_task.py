@@ -82,7 +82,7 @@ def test_alignment_and_weights_reach_the_problem_and_the_model_options():
     ({"problem": {"speed_m_per_s": -1}}, "options.problem.speed_m_per_s"),
     ({"start": {"friction_velocities_m_per_s": [0.01, 0.1]}}, "options.start.friction_velocities_m_per_s"),
     ({"start": {"friction_velocities_m_per_s": [0.1, 0.0]}}, "options.start.friction_velocities_m_per_s.1"),
-    ({"start": {"guess": "standing"}}, "options.start.guess"),
+    ({"start": {"guess": "winter"}}, "options.start.guess"),
     ({"subject": {"mass_kg": 75, "bmi_kg_per_m2": 5}}, "options.subject.bmi_kg_per_m2"),
     ({"solver": {"tol": 0}}, "options.solver.tol"),
     ({"solver": {"max_iter": 0}}, "options.solver.max_iter"),
