@@ -70,11 +70,20 @@ def _built(model, problem: GaitProblem) -> float:
     return time.perf_counter() - start
 
 
-def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> tuple[float, list]:
-    """Setup s and the solves from ``guess`` (a Solution or Trajectory) at each of ``velocities`` and
-    then at the body and v0 of p, with the warm-start settings (ocp.continuation.friction_continuation)."""
+def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> Iterator[tuple[float, Solution]]:
+    """(setup s, solve) from ``guess`` (a Solution or Trajectory) at each of ``velocities`` above p's v0
+    and then at the body and v0 of p, each from the previous one and yielded as it ends, as
+    ocp.continuation.friction_continuation solves them (a chain of one step at a time); the setup, the
+    NLP's build, is in the first.  Stops after a failed step."""
     setup_s = _built(model, problem)
-    return setup_s, friction_continuation(model, problem, guess, p=p, velocities=velocities)
+    own = float(p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
+    steps = [model.with_friction_velocity(v0, p) for v0 in velocities if v0 > own] + [p]
+    for k, step in enumerate(steps):
+        (sol,) = friction_continuation(model, problem, guess, p=step, velocities=())
+        yield (setup_s if k == 0 else 0.0), sol
+        if not sol.success:
+            return
+        guess = sol
 
 
 def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> Iterator[dict]:
@@ -95,23 +104,18 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> Iterator[dict
     problem = replace(profile, nodes=nodes)
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
     # plain trajectories, as the gait3d task's carried starts: friction_continuation cuts a Solution's steps at its v0
-    setup_s, chain = _warm(able, problem, Trajectory.of(shipped), shipped.model_p, FRICTION_STEPS)
-    for k, sol in enumerate(chain):
-        yield _row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {friction_velocity(sol):g} m/s",
-                   sol, setup_s if k == 0 else 0.0)
-    able_sol = chain[-1]
+    for setup_s, able_sol in _warm(able, problem, Trajectory.of(shipped), shipped.model_p, FRICTION_STEPS):
+        yield _row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {friction_velocity(able_sol):g} m/s",
+                   able_sol, setup_s)
     if not able_sol.success:
         return
     tta = model_of("r")
     ref_p = tta.with_friction_velocity(friction_velocity(able_sol))
-    setup_s, chain = _warm(tta, problem, Trajectory.of(able_sol), ref_p, FRICTION_STEPS)
-    for k, sol in enumerate(chain):
-        yield _row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {friction_velocity(sol):g} m/s", sol,
-                   setup_s if k == 0 else 0.0)
-    ref = chain[-1]
+    for setup_s, ref in _warm(tta, problem, Trajectory.of(able_sol), ref_p, FRICTION_STEPS):
+        yield _row(f"TTA/REF, {nodes} points, warm from ABLE, v0 {friction_velocity(ref):g} m/s", ref, setup_s)
     if ref.success:
         values = tta.param_layout.unpack(ref_p.copy())
         values.update(AlignmentOptions(**INR2).blocks())
-        setup_s, (inr2,) = _warm(tta, problem, ref, tta.pack(values))
-        yield _row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s)
+        for setup_s, inr2 in _warm(tta, problem, ref, tta.pack(values)):
+            yield _row(f"TTA/INR2, {nodes} points, warm from TTA/REF", inr2, setup_s)
 
