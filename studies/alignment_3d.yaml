@@ -27,7 +27,9 @@
 # one of the pilot's subjects), TTA/REF warm from the subject's ABLE down the same steps from 0.01 m/s
 # (start.warm_friction_velocities_m_per_s: in the pilot one subject's REF from its ABLE ended in
 # restoration at v0 1e-3 and solved via 0.01 and 0.003), every misalignment warm from the subject's
-# TTA/REF, all at the model's v0 = 1e-4 m/s.
+# TTA/REF, all at the model's v0 = 1e-4 m/s; the 10-degree frontal and sagittal misalignments (ABD2, ADD2,
+# FLE2, EXT2) down REF's steps again (in the pilot each ended in restoration failures from REF for one of
+# the two subjects, on all three attempts, and solved that way).
 # The friction steps are finer below 1e-3 than the core's default (ocp.continuation.FRICTION_VELOCITIES):
 # at 20 points (studies/alignment_3d_pilot.yaml, subject 0) the default's 3e-4 -> 1e-4 step ended in a
 # restoration failure, while 5e-4, 3e-4, 2e-4, 1.5e-4, 1e-4 from the 1e-3 solution all solved (704, 800,
@@ -46,12 +48,12 @@
 # name its model, this is Umberger's, OpenSim's probe, with the fibre types of gaitstudy/model/osim/
 # fibre_types.py).  Bonferroni over ten at alpha 0.05 tests each at p < 0.005, the text's threshold.
 #
-# Cost (not run whole): at 20 points an IPOPT iteration takes 0.24 s with the point blocks compiled (0.38 s
-# in CasADi's virtual machine; 100 iterations from the reference data, one core, 2026-12-24: Hessian
-# 81 ms, Jacobian 6 ms, IPOPT's own 144 ms), and the pilot's jobs 1000-2200 iterations (ABLE down to 1e-4
-# about an hour); at 60 points an iteration should cost about three times as much (it grows with the
-# points), so expect 0.5-1.5 h per job and a few hundred CPU hours for the 360 jobs (a cluster:
-# `gaitstudy run --scheduler`).  The first job of each model (ABLE, TTA) on a machine compiles its point
+# Cost (not run whole): at 20 points an IPOPT iteration takes 0.21 s with the point blocks compiled (0.35 s
+# in CasADi's virtual machine; `gaitstudy bench gait3d`, 100 iterations from the reference data, one core),
+# and the pilot's 36 jobs took 270-6600 iterations (median 790; 3.4 h summed).  At 60 points an iteration
+# took 2.05 s (60 iterations from the shipped solution, own core; 79 % of it IPOPT's linear algebra with
+# an inertia correction in 59 of 60 iterations), so expect 20-70 min per job and about 240 CPU hours for
+# the 360 jobs: 5 days on 2 cores, about 15 h on 16 workers (`gaitstudy run --scheduler`).  The first job of each model (ABLE, TTA) on a machine compiles its point
 # blocks: about 7 min of gcc on 2 threads (11 min on a loaded machine), then cached.
 name: alignment_3d
 description: chapter IV prosthesis alignment (Table III) in 3D predictive gait, 20 virtual subjects x 18 conditions

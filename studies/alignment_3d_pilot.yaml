@@ -6,22 +6,18 @@
 #
 # Starts: ABLE from the shipped 20-point solution (start.guess reference_20, v0 1e-3 m/s) carried to the
 # subject's body, the contact smoothed again (v0 0.01 -> 0.003 -> 1e-3 m/s); TTA/REF warm from ABLE,
-# smoothed again in the same way;
-# every misalignment warm from TTA/REF.  A failed job is solved again at tol 1e-6, then with IPOPT's
-# adaptive barrier.
+# smoothed again in the same way; every misalignment warm from TTA/REF, the 10-degree frontal and sagittal
+# ones (ABD2, ADD2, FLE2, EXT2) smoothed again too (from REF at v0 1e-3 they ended in restoration failures
+# on all three attempts for one subject each).  A failed job is solved again at tol 1e-6, then with
+# IPOPT's adaptive barrier.
 #
-# NOT RUN WHOLE.  Run through dask on 2026-12-24 from 05:48 (scheduler and 2 workers on this 2-core
-# machine, compiled point blocks; a benchmark shared the cores until 06:52) and stopped at 07:36, after 23 jobs:
-#   subject 1: all 18 jobs solved (15 021 iterations, 1.8 h summed; EXR2 on its first retry);
-#   subject 0: ABLE solved on the adaptive-barrier retry (its v0 0.01 step ran into 3000 iterations at
-#   tol 1e-4 and 1e-6), TTA/REF failed (restoration failures on all three attempts), so its
-#   misalignments fell back to cold starts from the reference data (INR1, INR2 and EXR1 solved so,
-#   1348-2145 iterations, before the stop).  Since then TTA/REF smooths the contact again from ABLE (the level's
-#   start.warm_friction_velocities_m_per_s; subject 0's REF solved that way in 552 + 235 + 527
-#   iterations), which changes the ids of every TTA job: the same command re-runs all but the two ABLE
-#   jobs.
-# Subject 1's jobs took 2-15 min (110-880 s), 1.8 h summed; the pilot needs about 4 h on one core, 2 h
-# with 2 workers.
+# RUN WHOLE through dask (scheduler and 2 workers on this 2-core machine, compiled point blocks):
+# 36 of 36 jobs solved, 37 580 iterations, 3.4 h of job time summed.  The two ABLE jobs ran on
+# 2026-12-24 05:48-07:36 (subject 0's only on the adaptive-barrier retry: 6611 iterations, 40 min;
+# subject 1's 1011 iterations, 10 min); the 34 TTA jobs 08:11-09:57 the same day (1 h 46 min wall, the
+# cores shared with the test suite and experiments at times), 58-930 s a job.  From scratch with 2
+# workers: about 2 h.  Report: gaitstudy report results/alignment_3d_pilot.  The family is nine of the
+# full study's ten outcomes: the metabolic cost became an outcome of the gait3d task after this run.
 name: alignment_3d_pilot
 description: pilot of alignment_3d, 2 virtual subjects x 18 conditions on 20 collocation points
 task: gait3d
