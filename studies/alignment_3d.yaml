@@ -50,10 +50,12 @@
 #
 # Cost (not run whole): at 20 points an IPOPT iteration takes 0.21 s with the point blocks compiled (0.35 s
 # in CasADi's virtual machine; `gaitstudy bench gait3d`, 100 iterations from the reference data, one core),
-# and the pilot's 36 jobs took 270-6600 iterations (median 790; 3.4 h summed).  At 60 points an iteration
-# took 2.05 s (60 iterations from the shipped solution, own core; 79 % of it IPOPT's linear algebra with
-# an inertia correction in 59 of 60 iterations), so expect 20-70 min per job and about 240 CPU hours for
-# the 360 jobs: 5 days on 2 cores, about 15 h on 16 workers (`gaitstudy run --scheduler`).  The first job of each model (ABLE, TTA) on a machine compiles its point
+# and the pilot's 36 jobs took 270-6600 iterations (median 790; 3.4 h summed).  At 60 points (bench gait3d,
+# one core) ABLE from the shipped solution to v0 1e-3 took 998 iterations in 23 min and TTA/REF 884 in
+# 22 min, 1.2-1.6 s an iteration, 80 % of it IPOPT's linear algebra with an inertia correction in almost
+# every iteration; its TTA/INR2 warm from REF ended in a restoration failure (no retry in the bench).  So
+# expect 6-50 min per misalignment, hours for ABLE and REF down to 1e-4, about 270 CPU hours for the 360
+# jobs: 5.5 days on 2 cores, about 17 h on 16 workers (`gaitstudy run --scheduler`).  The first job of each model (ABLE, TTA) on a machine compiles its point
 # blocks: about 7 min of gcc on 2 threads (11 min on a loaded machine), then cached.
 name: alignment_3d
 description: chapter IV prosthesis alignment (Table III) in 3D predictive gait, 20 virtual subjects x 18 conditions
