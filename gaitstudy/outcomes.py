@@ -321,10 +321,7 @@ def cycle_metabolic_summaries(signals: dict, model_p, mass_kg: float, step_s: fl
     sample = metabolics.MuscleSample(**columns)
     joints = {g: np.array([name.startswith(g) for name in layout.JOINTS], dtype=float)
               for g in ("hip", "knee", "ankle")}
-    out = {}
-    for name in metabolics.MUSCLE_MODELS:
-        out[name] = metabolics.summarize(metabolics.energy_rate(name, sample, props), mass_kg,
-                                         names=props.names, dt=step_s, speed=speed_m_per_s)
+    out = metabolics.muscle_model_summaries(sample, props, mass_kg, step_s, speed_m_per_s)
     kim = metabolics.original.kim(signals["joint_moments"].T, signals["joint_velocities"].T)
     out["kim"] = metabolics.summarize(kim, mass_kg, names=layout.JOINTS, dt=step_s, speed=speed_m_per_s,
                                       groups=joints)

@@ -30,7 +30,7 @@ import time
 from dataclasses import replace
 from typing import Iterator
 
-from ..ocp.continuation import FRICTION_VELOCITIES, friction_continuation
+from ..ocp.continuation import FRICTION_VELOCITIES, friction_steps
 from ..ocp.guess import Trajectory
 from ..ocp.nlp_store import built_nlp
 from ..ocp.problem import GaitProblem, SolverSettings
@@ -71,19 +71,12 @@ def _built(model, problem: GaitProblem) -> float:
 
 
 def _warm(model, problem: GaitProblem, guess, p, velocities=()) -> Iterator[tuple[float, Solution]]:
-    """(setup s, solve) from ``guess`` (a Solution or Trajectory) at each of ``velocities`` above p's v0
-    and then at the body and v0 of p, each from the previous one and yielded as it ends, as
-    ocp.continuation.friction_continuation solves them (a chain of one step at a time); the setup, the
-    NLP's build, is in the first.  Stops after a failed step."""
+    """(setup s, solve) for each solve of ocp.continuation.friction_steps from ``guess`` (a Solution or
+    Trajectory) at ``velocities`` and then at the body and v0 of p, as it ends; the setup, the NLP's
+    build, is in the first."""
     setup_s = _built(model, problem)
-    own = float(p[model.param_layout.slices()["friction_velocity_m_per_s"]][0])
-    steps = [model.with_friction_velocity(v0, p) for v0 in velocities if v0 > own] + [p]
-    for k, step in enumerate(steps):
-        (sol,) = friction_continuation(model, problem, guess, p=step, velocities=())
+    for k, sol in enumerate(friction_steps(model, problem, guess, p=p, velocities=velocities)):
         yield (setup_s if k == 0 else 0.0), sol
-        if not sol.success:
-            return
-        guess = sol
 
 
 def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> Iterator[dict]:
@@ -103,7 +96,7 @@ def run(nodes: int = NODES, profile_nodes: int = PROFILE_NODES) -> Iterator[dict
                    sol, setup_s)
     problem = replace(profile, nodes=nodes)
     shipped = Solution.load(REFERENCE_SOLUTIONS["reference_20"])
-    # plain trajectories, as the gait3d task's carried starts: friction_continuation cuts a Solution's steps at its v0
+    # plain trajectories, as the gait3d task's carried starts: friction_steps cuts a Solution's steps at its v0
     for setup_s, able_sol in _warm(able, problem, Trajectory.of(shipped), shipped.model_p, FRICTION_STEPS):
         yield _row(f"ABLE, {nodes} points, from the shipped 20-point solution, v0 {friction_velocity(able_sol):g} m/s",
                    able_sol, setup_s)

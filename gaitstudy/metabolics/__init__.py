@@ -73,11 +73,20 @@ def energy_rate(model: str, sample: MuscleSample, props: MuscleProperties, *,
     return smooth.evaluate(model, sample, props, epsilon, **options)
 
 
+def muscle_model_summaries(sample: MuscleSample, props: MuscleProperties, body_mass: float, dt: float,
+                           speed: float) -> dict[str, MetabolicSummary]:
+    """:func:`summarize` of every original muscle model (MUSCLE_MODELS) on one motion sampled at
+    step ``dt`` (s): mean rate (W/kg, basal excluded) and cost of transport at ``speed`` (m/s), with
+    summarize's default hip/knee/ankle groups where the muscles have them."""
+    return {name: summarize(energy_rate(name, sample, props), body_mass, names=props.names, dt=dt, speed=speed)
+            for name in MUSCLE_MODELS}
+
+
 __all__ = [
     "DEFAULT_EPSILON", "GAIT_MODEL_MUSCLES", "MODELS", "MUSCLE_MODELS",
     "MUSCLE_DENSITY_KG_M3", "SPECIFIC_TENSION_PA", "RESTING_RATE_W_PER_KG",
     "MuscleProperties", "MuscleSample", "MetabolicSummary",
-    "average_rate", "contractile_force", "cost_of_transport", "cycle_integral",
+    "average_rate", "contractile_force", "muscle_model_summaries", "cost_of_transport", "cycle_integral",
     "energy_rate", "force_length", "force_velocity", "gait_model_properties",
     "joint_group_weights", "muscle_mass", "original", "smooth", "smooth_function",
     "soleus_table", "summarize", "totals", "verification",

@@ -15,7 +15,7 @@ warm-start settings (:func:`warm_settings`); the later steps of a chain keep the
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Optional
+from typing import Iterator, Optional
 
 import numpy as np
 
@@ -155,25 +155,30 @@ def epsilon_continuation(model: Gait2D, problem: GaitProblem, guess, epsilons=(1
 FRICTION_VELOCITIES = (0.1, 0.03, 0.01, 0.003, 0.001, 3e-4)
 
 
-def friction_continuation(model, problem: GaitProblem, guess, p=None,
-                          velocities=FRICTION_VELOCITIES) -> list[Solution]:
+def friction_steps(model, problem: GaitProblem, guess, p=None,
+                   velocities=FRICTION_VELOCITIES) -> Iterator[Solution]:
     """Solve with eq 4.4-4.5's v0 at each of ``velocities`` (those above p's own and, from a
     Solution, below the v0 it was solved with), then with ``p``
-    (default model.p0) itself, each solve from the previous one; a start at a solution with the
-    warm-start settings, the barrier from the problem's tol (the previous step stopped there; as
-    :func:`mesh_stages`' fine stage), a cold guess with the problem's own.  For a model whose v0 is
-    in p (`Gait3D.with_friction_velocity`).  The chain stops at the first failed solve."""
+    (default model.p0) itself, each solve from the previous one and yielded as it ends; a start at a
+    solution with the warm-start settings, the barrier from the problem's tol (the previous step
+    stopped there; as :func:`mesh_stages`' fine stage), a cold guess with the problem's own.  For a
+    model whose v0 is in p (`Gait3D.with_friction_velocity`).  Stops after the first failed solve."""
     p = model.p0 if p is None else np.asarray(p, dtype=float)
     block = model.param_layout.slices()["friction_velocity_m_per_s"]
     own = float(p[block][0])
     solved = float(guess.model_p[block][0]) if isinstance(guess, Solution) else np.inf
     steps = [model.with_friction_velocity(v0, p) for v0 in velocities if own < v0 < solved] + [p]
     warm = warm_settings(problem, mu_init=max(problem.solver.tol, WARM_START["mu_init"]))
-    chain: list[Solution] = []
+    start = guess
     for step in steps:
-        start = guess if not chain else chain[-1]
         settings = warm if starts_at_solution(start) else problem
-        chain.append(solve_gait(model, settings, guess=start, p=step))
-        if not chain[-1].success:
-            break
-    return chain
+        start = solve_gait(model, settings, guess=start, p=step)
+        yield start
+        if not start.success:
+            return
+
+
+def friction_continuation(model, problem: GaitProblem, guess, p=None,
+                          velocities=FRICTION_VELOCITIES) -> list[Solution]:
+    """The whole chain of :func:`friction_steps`, ending at the first failed solve."""
+    return list(friction_steps(model, problem, guess, p=p, velocities=velocities))

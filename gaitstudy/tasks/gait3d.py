@@ -326,9 +326,8 @@ def metabolic_costs(model, sol, signals: Mapping[str, np.ndarray], controls: np.
             "fce": signals["ce_forces"], "fl": signals["force_length"], "u": controls[:model.nm]}
     sample = metabolics.MuscleSample(**{k: np.asarray(v, dtype=float)[present].T for k, v in rows.items()})
     out = {}
-    for name in metabolics.MUSCLE_MODELS:
-        summary = metabolics.summarize(metabolics.energy_rate(name, sample, props), sol.model["mass_kg"],
-                                       names=props.names, dt=sol.step_s, speed=sol.speed_m_per_s, groups={})
+    summaries = metabolics.muscle_model_summaries(sample, props, sol.model["mass_kg"], sol.step_s, sol.speed_m_per_s)
+    for name, summary in summaries.items():
         out[f"metabolic_rate_{name}_w_per_kg"] = summary.total
         out[f"cost_of_transport_{name}_j_per_kg_m"] = summary.cost_of_transport
     return out
